@@ -1,0 +1,194 @@
+"""Shared plumbing of the public planners: validation, padding, offset tables, results.
+
+Nothing here is public; :mod:`clearnav.planning.search` and
+:mod:`clearnav.planning.seed` are the entry points.
+"""
+
+from __future__ import annotations
+
+import math
+import operator
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from clearnav import _validate
+from clearnav.errors import (
+    CellBlockedError,
+    InsufficientClearanceError,
+    OutOfBoundsError,
+    ParameterError,
+)
+from clearnav.grid.occupancy import OccupancyGrid
+from clearnav.planning import _kernels
+from clearnav.planning.heuristics import CONNECTIVITIES, Connectivity
+from clearnav.planning.result import PlanResult, PlanStatus
+
+Cell = tuple[int, int]
+NO_LIMIT = np.iinfo(np.int64).max
+SQRT2 = math.sqrt(2.0)
+
+_STATUS = {
+    _kernels.STATUS_FOUND: PlanStatus.FOUND,
+    _kernels.STATUS_NO_PATH: PlanStatus.NO_PATH,
+    _kernels.STATUS_EXPANSION_LIMIT: PlanStatus.EXPANSION_LIMIT,
+}
+
+# The paper's neighbour order, as (dx, dy): straight moves first, then diagonals.
+_ORDER_8: tuple[Cell, ...] = ((0, 1), (0, -1), (1, 0), (-1, 0), (1, 1), (1, -1), (-1, 1), (-1, -1))
+
+
+def as_grid(grid: OccupancyGrid | ArrayLike) -> OccupancyGrid:
+    """An OccupancyGrid as is; a 2-D bool array (True = blocked) as a 1 m/cell grid."""
+    if isinstance(grid, OccupancyGrid):
+        return grid
+    return OccupancyGrid(np.asarray(grid))
+
+
+def as_cell(name: str, value: object) -> Cell:
+    """Validate an ``(x, y)`` pair of integers."""
+    if isinstance(value, str | bytes) or not isinstance(value, Sequence | np.ndarray):
+        raise ParameterError(f"{name} must be an (x, y) pair of integers, got {value!r}")
+    items = list(value)
+    if len(items) != 2:
+        raise ParameterError(f"{name} must be an (x, y) pair of integers, got {value!r}")
+    out: list[int] = []
+    for item in items:
+        if isinstance(item, bool):
+            raise ParameterError(f"{name} must be an (x, y) pair of integers, got {value!r}")
+        try:
+            out.append(operator.index(item))
+            continue
+        except TypeError:
+            pass
+        if isinstance(item, float | np.floating) and math.isfinite(item) and item == int(item):
+            out.append(int(item))
+        else:
+            raise ParameterError(f"{name} must be an (x, y) pair of integers, got {value!r}")
+    return (out[0], out[1])
+
+
+def check_endpoint(
+    name: str,
+    cell: Cell,
+    grid: OccupancyGrid,
+    blocked: NDArray[np.bool_],
+    clearance: NDArray[np.float64] | None = None,
+    min_clearance: float = 0.0,
+) -> None:
+    """Raise the typed error a bad start or goal deserves."""
+    x, y = cell
+    if not grid.contains_cell(x, y):
+        raise OutOfBoundsError(
+            f"{name} cell ({x}, {y}) is outside the {grid.width}x{grid.height} map "
+            f"(valid x 0..{grid.width - 1}, y 0..{grid.height - 1})"
+        )
+    if blocked[y, x]:
+        what = "an occupied cell" if grid.occupied[y, x] else "an unknown cell (unknown='obstacle')"
+        raise CellBlockedError(f"{name} cell ({x}, {y}) is {what}")
+    if clearance is not None and clearance[y, x] < min_clearance:
+        raise InsufficientClearanceError(
+            f"{name} cell ({x}, {y}) has clearance {clearance[y, x]:.4g} cells, less than "
+            f"d_min = {min_clearance:.4g} cells"
+        )
+
+
+def check_connectivity(connectivity: object) -> Connectivity:
+    if connectivity not in CONNECTIVITIES or isinstance(connectivity, bool):
+        raise ParameterError(f"connectivity must be 4 or 8, got {connectivity!r}")
+    return 8 if connectivity == 8 else 4
+
+
+def check_budget(max_expansions: int | None) -> int:
+    out = _validate.positive_int("max_expansions", max_expansions, allow_none=True)
+    return NO_LIMIT if out is None else out
+
+
+@dataclass(frozen=True)
+class Neighbourhood:
+    """Offset tables of one connectivity on a padded grid of width ``width_p``."""
+
+    offsets: NDArray[np.int64]
+    step_len: NDArray[np.float64]
+    corner_a: NDArray[np.int64]
+    corner_b: NDArray[np.int64]
+
+
+def neighbourhood(width_p: int, connectivity: Connectivity, corner_cutting: bool) -> Neighbourhood:
+    moves = _ORDER_8 if connectivity == 8 else _ORDER_8[:4]
+    offsets = np.array([dy * width_p + dx for dx, dy in moves], dtype=np.int64)
+    step_len = np.array([SQRT2 if dx and dy else 1.0 for dx, dy in moves], dtype=np.float64)
+    corner_a = np.zeros(len(moves), dtype=np.int64)
+    corner_b = np.zeros(len(moves), dtype=np.int64)
+    if not corner_cutting:
+        for k, (dx, dy) in enumerate(moves):
+            if dx and dy:
+                corner_a[k] = dx
+                corner_b[k] = dy * width_p
+    return Neighbourhood(offsets, step_len, corner_a, corner_b)
+
+
+def pad(values: NDArray[Any], fill: float, dtype: type[np.generic]) -> NDArray[Any]:
+    """Flat copy of a (H, W) array with a one-cell ring of ``fill``."""
+    h, w = values.shape
+    out = np.full((h + 2, w + 2), fill, dtype=dtype)
+    out[1:-1, 1:-1] = values
+    return out.reshape(-1)
+
+
+def flat(cell: Cell, width_p: int) -> int:
+    return (cell[1] + 1) * width_p + (cell[0] + 1)
+
+
+def path_length_cells(path: NDArray[np.int64]) -> float:
+    """Sum of Euclidean step lengths of an (N, 2) cell path, in cells."""
+    if len(path) < 2:
+        return 0.0
+    steps = np.abs(np.diff(path, axis=0))
+    diagonal = int(np.count_nonzero(steps.sum(axis=1) == 2))
+    straight = len(steps) - diagonal
+    return straight + diagonal * SQRT2
+
+
+def make_result(
+    *,
+    grid: OccupancyGrid,
+    planner: str,
+    status_code: int,
+    expansions: int,
+    parent: NDArray[np.int32],
+    goal_flat: int,
+    width_p: int,
+    cost: float,
+    started: float,
+    clearance_ms: float,
+    optimal: bool,
+) -> PlanResult:
+    status = _STATUS[status_code]
+    if status is PlanStatus.FOUND:
+        path = _kernels.trace_path(parent, goal_flat, width_p)
+    else:
+        path = np.empty((0, 2), dtype=np.int64)
+        cost = math.inf
+    time_ms = (time.perf_counter() - started) * 1e3
+    length = path_length_cells(path) if status is PlanStatus.FOUND else math.inf
+    path.setflags(write=False)
+    world = grid.cells_to_world(path)
+    world.setflags(write=False)
+    return PlanResult(
+        status=status,
+        path_cells=path,
+        path_world_m=world,
+        cost=float(cost),
+        length_cells=length,
+        length_m=length * grid.resolution_m,
+        expansions=int(expansions),
+        time_ms=time_ms,
+        clearance_ms=clearance_ms,
+        planner=planner,
+        optimal=optimal and status is PlanStatus.FOUND,
+    )

@@ -1,0 +1,132 @@
+"""The paper's Clearance A*, reproduced bit for bit (``--compat seed``).
+
+Use this to reproduce the paper's results table; use
+:func:`clearnav.planning.clearance_astar` for planning. What makes the two differ
+(PAPER.md §2), all kept here on purpose:
+
+- clearance is the 4-connected BFS (Manhattan) distance, the map border is not
+  an obstacle, unknown cells count as free, and d_min defaults to 0;
+- the penalty λ/(d + 1) is added to the priority ``f = g + h + λ/(d+1)`` only, with
+  an exact Euclidean heuristic ``√(dx² + dy²)``;
+- the open list is ordered by ``(f, x, y)``: ties fall to the smaller x, then y;
+- g is accumulated step by step in float64 (``g + 1.0`` or ``g + √2``);
+- neighbours are tried in the order (0,1), (0,−1), (1,0), (−1,0), (1,1), (1,−1),
+  (−1,1), (−1,−1); a diagonal is refused when either orthogonal cell is occupied;
+- a closed node can still receive a better g and a new parent (and be pushed
+  again) but is never expanded again; the path follows the newest parent.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from clearnav import _validate
+from clearnav.errors import ParameterError
+from clearnav.grid.clearance import ClearanceMap, clearance_map
+from clearnav.grid.occupancy import OccupancyGrid
+from clearnav.planning import _kernels
+from clearnav.planning._prepare import (
+    as_cell,
+    as_grid,
+    check_budget,
+    check_endpoint,
+    flat,
+    make_result,
+    neighbourhood,
+    pad,
+)
+from clearnav.planning.result import PlanResult
+
+__all__ = ["seed_clearance_astar", "seed_clearance_map"]
+
+
+def seed_clearance_map(grid: OccupancyGrid | ArrayLike) -> ClearanceMap:
+    """The paper's distance map: Manhattan BFS from occupied cells, unknown = free."""
+    return clearance_map(as_grid(grid), metric="manhattan", unknown="free")
+
+
+def seed_clearance_astar(
+    grid: OccupancyGrid | ArrayLike,
+    start: tuple[int, int],
+    goal: tuple[int, int],
+    *,
+    weight: float = 0.0,
+    min_clearance: float = 0.0,
+    clearance: ClearanceMap | None = None,
+    max_expansions: int | None = None,
+) -> PlanResult:
+    """The paper's planner: plain A* at ``weight=0``, its Clearance A* otherwise.
+
+    ``clearance`` defaults to :func:`seed_clearance_map`; pass one to keep its time
+    out of the search (the paper times the search alone). The start's own
+    clearance is checked against ``min_clearance`` here, which the paper never did.
+
+    >>> g = np.zeros((3, 3), dtype=bool)
+    >>> seed_clearance_astar(g, (0, 0), (2, 2)).path_cells.tolist()
+    [[0, 0], [1, 1], [2, 2]]
+    """
+    lam = _validate.non_negative("weight", weight)
+    d_min = _validate.non_negative("min_clearance", min_clearance)
+    g = as_grid(grid)
+    budget = check_budget(max_expansions)
+    s = as_cell("start", start)
+    t = as_cell("goal", goal)
+    clearance_ms = 0.0
+    if clearance is None:
+        t0 = time.perf_counter()
+        clearance = seed_clearance_map(g)
+        clearance_ms = (time.perf_counter() - t0) * 1e3
+    elif clearance.distance_cells.shape != g.shape:
+        raise ParameterError(
+            f"clearance shape {clearance.distance_cells.shape} differs from the grid's {g.shape}"
+        )
+    distance = clearance.distance_cells
+    blocked = g.blocked("free")
+    check_endpoint("start", s, g, blocked, distance, d_min)
+    check_endpoint("goal", t, g, blocked, distance, d_min)
+
+    started = time.perf_counter()
+    occupied = pad(blocked, 1, np.uint8)
+    passable = pad(~blocked & (distance >= d_min), 0, np.uint8)
+    penalty = pad(lam / (distance + 1.0), 0.0, np.float64)
+    width_p, height_p = g.width + 2, g.height + 2
+    nb = neighbourhood(width_p, 8, corner_cutting=False)
+    n = passable.shape[0]
+    g_arr = np.full(n, math.inf, dtype=np.float64)
+    parent = np.empty(n, dtype=np.int32)
+    closed = np.zeros(n, dtype=np.uint8)
+    t_flat = flat(t, width_p)
+    status, expansions = _kernels.seed_search(
+        occupied,
+        passable,
+        penalty,
+        width_p,
+        height_p,
+        flat(s, width_p),
+        t_flat,
+        nb.offsets,
+        nb.step_len,
+        nb.corner_a,
+        nb.corner_b,
+        budget,
+        g_arr,
+        parent,
+        closed,
+    )
+    return make_result(
+        grid=g,
+        planner="astar" if lam == 0 else "clearance-astar",
+        status_code=status,
+        expansions=expansions,
+        parent=parent,
+        goal_flat=t_flat,
+        width_p=width_p,
+        cost=float(g_arr[t_flat]),
+        started=started,
+        clearance_ms=clearance_ms,
+        optimal=lam == 0,
+    )
