@@ -1,0 +1,222 @@
+"""Compiled distance-transform kernels; the only module of :mod:`clearnav.grid` importing numba.
+
+The kernels trust their input: a C-contiguous ``(H, W)`` bool array, True on
+blocked cells, already validated by :mod:`clearnav.grid.clearance`. They return
+float64 distances in cells, measured between cell centres, 0 on blocked cells and
+``+inf`` everywhere when no cell is blocked.
+
+With ``NUMBA_DISABLE_JIT=1`` numba's decorators return the plain Python
+functions and ``prange`` is ``range``, so the same code runs (slowly) in the
+interpreter; the test suite checks that both paths agree.
+
+References
+----------
+P. F. Felzenszwalb and D. P. Huttenlocher, "Distance Transforms of Sampled
+Functions", Theory of Computing 8(19), 2012. https://doi.org/10.4086/toc.2012.v008a019
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+from numpy.typing import NDArray
+
+__all__ = ["bfs_distance", "euclidean_distance", "neighbour_offsets"]
+
+# Column blocks handled by one task of the column pass: 256 float64 = 2 KiB per
+# row, long enough for contiguous vector loads, and 4096 columns still give 16
+# tasks to share between threads.
+_COLUMN_BLOCK = 256
+# Rows handled by one task of the row pass; each task allocates its own envelope
+# buffers once, so they are not reallocated per row.
+_ROW_BLOCK = 16
+
+
+@njit(cache=True, parallel=True)
+def _column_pass(blocked: NDArray[np.bool_], out: NDArray[np.float64]) -> None:
+    """Squared distance along y to the nearest blocked cell in the same column.
+
+    This is the exact 1-D transform of the 0/inf function of the first FH pass;
+    for a binary input it reduces to two linear sweeps. Sweeping whole rows (over
+    x inside, y outside) keeps every memory access contiguous in the ``[y, x]``
+    layout, where walking one column at a time would stride by ``W``.
+    """
+    H, W = blocked.shape
+    n_blocks = (W + _COLUMN_BLOCK - 1) // _COLUMN_BLOCK
+    for b in prange(n_blocks):
+        x0 = b * _COLUMN_BLOCK
+        x1 = min(x0 + _COLUMN_BLOCK, W)
+        for x in range(x0, x1):
+            out[0, x] = 0.0 if blocked[0, x] else np.inf
+        for y in range(1, H):
+            for x in range(x0, x1):
+                # inf + 1 stays inf: columns without an obstacle stay unreachable.
+                out[y, x] = 0.0 if blocked[y, x] else out[y - 1, x] + 1.0
+        for y in range(H - 2, -1, -1):
+            for x in range(x0, x1):
+                below = out[y + 1, x] + 1.0
+                if below < out[y, x]:
+                    out[y, x] = below
+        for y in range(H):
+            for x in range(x0, x1):
+                d = out[y, x]
+                out[y, x] = d * d
+
+
+@njit(cache=True)
+def _envelope_row(
+    f: NDArray[np.float64],
+    v: NDArray[np.int32],
+    z: NDArray[np.float64],
+    out: NDArray[np.float64],
+) -> None:
+    """1-D FH transform ``out[q] = sqrt(min_p (q - p)^2 + f[p])`` of one row.
+
+    ``f`` (length n) holds squared column distances, ``inf`` where a column has
+    no obstacle; those samples are skipped because ``inf - inf`` has no meaning in
+    the intersection formula. ``v`` (int32, >= n) and ``z`` (float64, >= n + 1)
+    are scratch space for the parabola apexes and the envelope breakpoints.
+    """
+    n = f.shape[0]
+    k = -1
+    s = 0.0
+    for q in range(n):
+        fq = f[q]
+        if fq == np.inf:
+            continue
+        if k < 0:
+            k = 0
+            v[0] = q
+            z[0] = -np.inf
+            continue
+        # z[0] = -inf, so the loop never pops the first parabola: k stays >= 0.
+        while True:
+            p = v[k]
+            s = ((fq + q * q) - (f[p] + p * p)) / (2.0 * (q - p))
+            if s <= z[k]:
+                k -= 1
+            else:
+                break
+        k += 1
+        v[k] = q
+        z[k] = s
+    if k < 0:
+        for q in range(n):
+            out[q] = np.inf
+        return
+    z[k + 1] = np.inf
+    j = 0
+    for q in range(n):
+        while z[j + 1] < q:
+            j += 1
+        p = v[j]
+        out[q] = np.sqrt((q - p) * (q - p) + f[p])
+
+
+@njit(cache=True, parallel=True)
+def _row_pass(out: NDArray[np.float64]) -> None:
+    """Second FH pass, in place: each row of squared column distances to distances."""
+    H, W = out.shape
+    n_blocks = (H + _ROW_BLOCK - 1) // _ROW_BLOCK
+    for b in prange(n_blocks):
+        f = np.empty(W, dtype=np.float64)
+        v = np.empty(W, dtype=np.int32)
+        z = np.empty(W + 1, dtype=np.float64)
+        for y in range(b * _ROW_BLOCK, min((b + 1) * _ROW_BLOCK, H)):
+            row = out[y]
+            f[:] = row
+            _envelope_row(f, v, z, row)
+
+
+@njit(cache=True)
+def euclidean_distance(blocked: NDArray[np.bool_]) -> NDArray[np.float64]:
+    """Exact Euclidean distance transform (Felzenszwalb-Huttenlocher 2012).
+
+    Parameters
+    ----------
+    blocked : (H, W) bool, C-contiguous
+        True on blocked cells.
+
+    Returns
+    -------
+    (H, W) float64
+        Distance in cells from each cell centre to the nearest blocked cell centre.
+    """
+    out = np.empty(blocked.shape, dtype=np.float64)
+    _column_pass(blocked, out)
+    _row_pass(out)
+    return out
+
+
+def neighbour_offsets(width: int, connectivity: int) -> NDArray[np.int64]:
+    """Flat index offsets of the 4 or 8 neighbours on a grid padded to ``width`` columns."""
+    side = [-1, 1, -width, width]
+    diagonal = [-width - 1, -width + 1, width - 1, width + 1]
+    return np.array(side if connectivity == 4 else side + diagonal, dtype=np.int64)
+
+
+@njit(cache=True)
+def _bfs_padded(
+    blocked: NDArray[np.bool_], offsets: NDArray[np.int64], out: NDArray[np.float64]
+) -> None:
+    """Multi-source BFS from every blocked cell on a grid padded by one ring.
+
+    The ring is marked visited before the search so the neighbour loop needs no
+    bounds checks. ``dist`` holds integer steps, -1 for not yet reached.
+    """
+    H, W = blocked.shape
+    Wp = W + 2
+    dist = np.full((H + 2) * Wp, -1, dtype=np.int32)
+    queue = np.empty(H * W, dtype=np.int32)
+    for x in range(Wp):
+        dist[x] = 0
+        dist[(H + 1) * Wp + x] = 0
+    for y in range(1, H + 1):
+        dist[y * Wp] = 0
+        dist[y * Wp + W + 1] = 0
+    tail = 0
+    for y in range(H):
+        for x in range(W):
+            if blocked[y, x]:
+                i = (y + 1) * Wp + x + 1
+                dist[i] = 0
+                queue[tail] = i
+                tail += 1
+    head = 0
+    n_offsets = offsets.shape[0]
+    while head < tail:
+        i = queue[head]
+        head += 1
+        step = dist[i] + 1
+        for k in range(n_offsets):
+            j = i + offsets[k]
+            if dist[j] < 0:
+                dist[j] = step
+                queue[tail] = j
+                tail += 1
+    for y in range(H):
+        for x in range(W):
+            d = dist[(y + 1) * Wp + x + 1]
+            out[y, x] = np.inf if d < 0 else float(d)
+
+
+def bfs_distance(blocked: NDArray[np.bool_], connectivity: int) -> NDArray[np.float64]:
+    """Integer-step distance to the nearest blocked cell by multi-source BFS.
+
+    Parameters
+    ----------
+    blocked : (H, W) bool, C-contiguous
+        True on blocked cells. ``(H + 2) * (W + 2)`` must fit in int32.
+    connectivity : {4, 8}
+        4 gives the Manhattan (L1) distance, the paper's map; 8 gives the
+        chessboard (L-infinity) distance.
+
+    Returns
+    -------
+    (H, W) float64
+        Steps in cells; ``inf`` where no blocked cell is reachable, i.e. everywhere
+        when no cell is blocked.
+    """
+    out = np.empty(blocked.shape, dtype=np.float64)
+    _bfs_padded(blocked, neighbour_offsets(blocked.shape[1] + 2, connectivity), out)
+    return out

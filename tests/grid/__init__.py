@@ -1,0 +1,1 @@
+"""Tests of clearnav.grid (occupancy and clearance maps)."""

@@ -1,0 +1,180 @@
+"""The compiled kernels against scipy and slow pure-Python oracles."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import textwrap
+
+import numpy as np
+import pytest
+import scipy.ndimage as ndi
+from hypothesis import given, settings
+from numpy.typing import NDArray
+
+from clearnav.grid import _distance_kernels as kernels
+
+from .oracles import bfs_steps, brute_force_euclidean, brute_force_squared_euclidean
+from .strategies import blocked_grids
+
+# Compilation (or loading numba's cache) makes the first example slow.
+KERNEL_SETTINGS = settings(deadline=None, max_examples=150)
+
+CDT_METRIC = {4: "taxicab", 8: "chessboard"}
+
+
+def _scipy_edt(blocked: NDArray[np.bool_]) -> NDArray[np.float64]:
+    out: NDArray[np.float64] = ndi.distance_transform_edt(~blocked)
+    return out
+
+
+def _scipy_cdt(blocked: NDArray[np.bool_], connectivity: int) -> NDArray[np.float64]:
+    # distance_transform_cdt returns int32 steps and -1 where no zero (obstacle)
+    # exists at all; map that to inf like the kernel.
+    steps = ndi.distance_transform_cdt(~blocked, metric=CDT_METRIC[connectivity])
+    return np.where(steps < 0, np.inf, steps.astype(np.float64))
+
+
+@KERNEL_SETTINGS
+@given(blocked_grids())
+def test_edt_equals_scipy(blocked: NDArray[np.bool_]) -> None:
+    got = kernels.euclidean_distance(blocked)
+    assert got.dtype == np.float64
+    assert got.shape == blocked.shape
+    if not blocked.any():
+        # scipy's answer is not meaningful without a zero; the contract is inf.
+        assert np.all(np.isposinf(got))
+    else:
+        # Both take sqrt of the same exact integer, so they agree bit for bit.
+        np.testing.assert_array_equal(got, _scipy_edt(blocked))
+    np.testing.assert_array_equal(got[blocked], 0.0)
+
+
+@KERNEL_SETTINGS
+@given(blocked_grids(max_side=12))
+def test_edt_equals_brute_force(blocked: NDArray[np.bool_]) -> None:
+    got = kernels.euclidean_distance(blocked)
+    # sqrt is correctly rounded, so the exact integer squares pin the result bit for bit.
+    np.testing.assert_array_equal(got, np.sqrt(brute_force_squared_euclidean(blocked)))
+    np.testing.assert_allclose(got, brute_force_euclidean(blocked), rtol=0, atol=1e-12)
+
+
+@KERNEL_SETTINGS
+@pytest.mark.parametrize("connectivity", [4, 8])
+@given(blocked=blocked_grids())
+def test_bfs_equals_scipy_cdt(connectivity: int, blocked: NDArray[np.bool_]) -> None:
+    got = kernels.bfs_distance(blocked, connectivity)
+    np.testing.assert_array_equal(got, _scipy_cdt(blocked, connectivity))
+
+
+@KERNEL_SETTINGS
+@pytest.mark.parametrize("connectivity", [4, 8])
+@given(blocked=blocked_grids(max_side=16))
+def test_bfs_equals_python_oracle(connectivity: int, blocked: NDArray[np.bool_]) -> None:
+    np.testing.assert_array_equal(
+        kernels.bfs_distance(blocked, connectivity), bfs_steps(blocked, connectivity)
+    )
+
+
+def test_scipy_cdt_without_obstacle_is_minus_one() -> None:
+    # Pins the scipy behaviour _scipy_cdt relies on.
+    assert np.all(ndi.distance_transform_cdt(np.ones((3, 4), dtype=bool)) == -1)
+
+
+@pytest.mark.parametrize(
+    "shape",
+    [(1, 1), (1, 2), (1, 97), (97, 1), (3, 300), (300, 3), (2, 1000), (1000, 2)],
+)
+@pytest.mark.parametrize("density", [0.0, 0.005, 0.1, 0.6, 1.0])
+def test_thin_shapes(shape: tuple[int, int], density: float) -> None:
+    blocked = np.random.default_rng(7).random(shape) < density
+    if density == 1.0:
+        blocked[:] = True
+    edt = kernels.euclidean_distance(blocked)
+    if blocked.any():
+        np.testing.assert_array_equal(edt, _scipy_edt(blocked))
+    else:
+        assert np.all(np.isposinf(edt))
+    for connectivity in (4, 8):
+        np.testing.assert_array_equal(
+            kernels.bfs_distance(blocked, connectivity), _scipy_cdt(blocked, connectivity)
+        )
+
+
+@pytest.mark.parametrize("shape", [(37, 600), (600, 37), (257, 513)])
+def test_block_boundaries_of_parallel_passes(shape: tuple[int, int]) -> None:
+    # Sizes that are not multiples of the column (256) and row (16) task blocks.
+    rng = np.random.default_rng(11)
+    blocked = rng.random(shape) < 0.002
+    blocked[0, 0] = True
+    np.testing.assert_array_equal(kernels.euclidean_distance(blocked), _scipy_edt(blocked))
+
+
+def test_single_obstacle_far_corner() -> None:
+    blocked = np.zeros((50, 70), dtype=bool)
+    blocked[49, 69] = True
+    got = kernels.euclidean_distance(blocked)
+    assert got[0, 0] == pytest.approx(np.hypot(49, 69), abs=1e-12)
+    assert kernels.bfs_distance(blocked, 4)[0, 0] == 49 + 69
+    assert kernels.bfs_distance(blocked, 8)[0, 0] == 69
+
+
+def test_neighbour_offsets() -> None:
+    assert kernels.neighbour_offsets(7, 4).tolist() == [-1, 1, -7, 7]
+    assert sorted(kernels.neighbour_offsets(7, 8).tolist()) == [-8, -7, -6, -1, 1, 6, 7, 8]
+
+
+_PURE_PYTHON_SCRIPT = textwrap.dedent(
+    """
+    import json
+    import numpy as np
+    from clearnav.grid import _distance_kernels as k
+    from clearnav.grid.clearance import clearance_map
+
+    # With the JIT disabled numba hands back the plain Python functions.
+    assert not hasattr(k.euclidean_distance, "py_func"), type(k.euclidean_distance)
+    assert not hasattr(k._bfs_padded, "py_func"), type(k._bfs_padded)
+    rng = np.random.default_rng(5)
+    grids = [rng.random((9, 13)) < 0.15, np.zeros((4, 3), dtype=bool)]
+    out = []
+    for blocked in grids:
+        out.append({
+            "edt": k.euclidean_distance(blocked).tolist(),
+            "bfs4": k.bfs_distance(blocked, 4).tolist(),
+            "bfs8": k.bfs_distance(blocked, 8).tolist(),
+            "border": clearance_map(blocked, border_is_obstacle=True).distance_cells.tolist(),
+        })
+    print(json.dumps(out))
+    """
+)
+
+
+def test_pure_python_path_agrees_with_jit() -> None:
+    env = dict(os.environ, NUMBA_DISABLE_JIT="1")
+    proc = subprocess.run(
+        [sys.executable, "-c", _PURE_PYTHON_SCRIPT],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=False,
+    )
+    assert proc.returncode == 0, proc.stderr
+    results = json.loads(proc.stdout)
+
+    from clearnav.grid.clearance import clearance_map
+
+    assert hasattr(kernels.euclidean_distance, "py_func")  # this process is compiled
+    rng = np.random.default_rng(5)
+    grids = [rng.random((9, 13)) < 0.15, np.zeros((4, 3), dtype=bool)]
+    for blocked, pure in zip(grids, results, strict=True):
+        np.testing.assert_array_equal(np.array(pure["edt"]), kernels.euclidean_distance(blocked))
+        np.testing.assert_array_equal(np.array(pure["bfs4"]), kernels.bfs_distance(blocked, 4))
+        np.testing.assert_array_equal(np.array(pure["bfs8"]), kernels.bfs_distance(blocked, 8))
+        np.testing.assert_array_equal(
+            np.array(pure["border"]),
+            clearance_map(blocked, border_is_obstacle=True).distance_cells,
+        )
+    assert np.all(np.isposinf(np.array(results[1]["edt"])))
