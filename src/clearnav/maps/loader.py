@@ -1,0 +1,89 @@
+"""One entry point for every map source: :func:`load_map`."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+from clearnav import _validate
+from clearnav.errors import MapFormatError, ParameterError
+from clearnav.grid.occupancy import OccupancyGrid
+from clearnav.maps.image import IMAGE_SUFFIXES, read_image_map, read_npy_map
+from clearnav.maps.movingai import read_movingai_map
+from clearnav.maps.rosmap import read_rosmap
+from clearnav.maps.scenarios import SCENARIO_PREFIX, get_scenario
+
+__all__ = ["ACCEPTED_KINDS", "load_map"]
+
+ACCEPTED_KINDS = (
+    "'scenario:NAME', a ROS map .yaml/.yml, a MovingAI .map, a .npy array or an image "
+    f"({', '.join(IMAGE_SUFFIXES)})"
+)
+
+
+def load_map(spec: str | os.PathLike[str], *, resolution_m: float | None = None) -> OccupancyGrid:
+    """Load a grid from a scenario name or a map file, chosen by the suffix.
+
+    Parameters
+    ----------
+    spec : str or path-like
+        ``scenario:NAME`` for a built-in scenario, or a path ending in ``.yaml`` /
+        ``.yml`` (ROS map_server), ``.map`` (MovingAI), ``.npy`` or an image suffix.
+    resolution_m : float, optional
+        Metres per cell for sources that carry none (``.map``, ``.npy``, images;
+        default 1.0). Scenarios and ROS maps carry their own, so giving one there is
+        an error.
+
+    Returns
+    -------
+    OccupancyGrid
+
+    Raises
+    ------
+    MapFormatError
+        Missing file, a directory, an unknown suffix, or a malformed file.
+    ParameterError
+        Unknown scenario name, bad or inapplicable ``resolution_m``.
+
+    Examples
+    --------
+    >>> load_map("scenario:dense").shape
+    (60, 60)
+    """
+    resolution = None
+    if resolution_m is not None:
+        resolution = _validate.positive("resolution_m", resolution_m)
+
+    if isinstance(spec, str) and spec.startswith(SCENARIO_PREFIX):
+        if resolution is not None:
+            raise ParameterError(
+                f"resolution_m cannot be set for {spec!r}: scenarios are fixed at their own "
+                f"resolution"
+            )
+        return get_scenario(spec).grid
+
+    path = Path(spec)
+    if path.is_dir():
+        raise MapFormatError(f"{path} is a directory, expected a map file: {ACCEPTED_KINDS}")
+    if not path.exists():
+        raise MapFormatError(f"map file {path} does not exist; accepted: {ACCEPTED_KINDS}")
+    suffix = path.suffix.lower()
+    if suffix in (".yaml", ".yml"):
+        if resolution is not None:
+            raise ParameterError(
+                f"resolution_m cannot be set for {path}: the YAML file gives the resolution"
+            )
+        return read_rosmap(path)
+    res = 1.0 if resolution is None else resolution
+    if suffix == ".map":
+        grid = read_movingai_map(path)
+        if res == grid.resolution_m:
+            return grid
+        return OccupancyGrid(grid.occupied, resolution_m=res, unknown=grid.unknown, name=grid.name)
+    if suffix == ".npy":
+        return read_npy_map(path, resolution_m=res)
+    if suffix in IMAGE_SUFFIXES:
+        return read_image_map(path, resolution_m=res)
+    raise MapFormatError(
+        f"{path}: unknown map file suffix {path.suffix!r}; accepted: {ACCEPTED_KINDS}"
+    )

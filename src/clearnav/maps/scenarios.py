@@ -1,0 +1,206 @@
+"""The paper's four built-in scenarios: ``open-world``, ``narrow-corridor``, ``dense``, ``u-trap``.
+
+Each is a grid at 0.2 m per cell with a start and a goal cell, addressable as
+``scenario:NAME`` through :func:`clearnav.maps.load_map`. Obstacles are given as
+inclusive cell rectangles ``(x0, x1, y0, y1)`` with ``x`` the column and ``y`` the
+row (``occupied[y, x]``). ``open-world`` is rasterised from eight boxes in metres
+in a 20 m x 20 m world centred on the origin, the way the paper built it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cache
+
+import numpy as np
+from numpy.typing import NDArray
+
+from clearnav.errors import ParameterError
+from clearnav.grid.occupancy import OccupancyGrid
+
+__all__ = [
+    "SCENARIO_PREFIX",
+    "Scenario",
+    "get_scenario",
+    "open_world_boxes_m",
+    "rasterise_boxes",
+    "scenario_names",
+]
+
+SCENARIO_PREFIX = "scenario:"
+RESOLUTION_M = 0.2  # metres per cell for every built-in scenario
+
+Rect = tuple[int, int, int, int]  # inclusive (x0, x1, y0, y1), cells
+
+_OPEN_WORLD_SIZE_M = 20.0
+_OPEN_WORLD_CELLS = 100
+# (centre x, centre y, size x, size y), metres, world centred at (0, 0).
+_OPEN_WORLD_BOXES_M: tuple[tuple[float, float, float, float], ...] = (
+    (0.0, 4.0, 2.0, 4.0),
+    (5.0, -2.0, 2.0, 4.0),
+    (-4.0, -5.0, 3.0, 3.0),
+    (-3.0, 2.0, 1.5, 5.0),
+    (3.0, 6.0, 4.0, 1.5),
+    (-7.0, -1.0, 2.0, 2.0),
+    (7.0, 3.0, 1.5, 3.0),
+    (2.0, -6.0, 2.5, 1.5),
+)
+
+_RECT_SCENARIOS: dict[str, tuple[int, tuple[Rect, ...], tuple[int, int], tuple[int, int], str]] = {
+    "narrow-corridor": (
+        60,
+        ((10, 49, 10, 24), (10, 49, 35, 49)),
+        (0, 0),
+        (9, 9),
+        "two 40 x 15 cell blocks leaving a 10-cell corridor between them",
+    ),
+    "dense": (
+        60,
+        (
+            (10, 19, 10, 19),
+            (30, 39, 10, 29),
+            (10, 24, 30, 39),
+            (35, 49, 40, 49),
+            (45, 54, 15, 24),
+            (25, 29, 45, 54),
+        ),
+        (0, 0),
+        (30, 30),
+        "six blocks of different sizes cluttering the middle of the map",
+    ),
+    "u-trap": (
+        60,
+        ((15, 19, 15, 44), (20, 44, 15, 19), (20, 44, 40, 44)),
+        (0, 0),
+        (3, 4),
+        "a U-shaped trap opening away from the start (a local-minimum test)",
+    ),
+}
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A built-in planning scenario.
+
+    Attributes
+    ----------
+    name : str
+        ``open-world``, ``narrow-corridor``, ``dense`` or ``u-trap``.
+    grid : OccupancyGrid
+        The map, 0.2 m per cell.
+    start_cell, goal_cell : tuple of int
+        Cells ``(x, y)``.
+    description : str
+        One line on what the scenario tests.
+    """
+
+    name: str
+    grid: OccupancyGrid
+    start_cell: tuple[int, int]
+    goal_cell: tuple[int, int]
+    description: str
+
+
+def _fill_rects(size: int, rects: tuple[Rect, ...]) -> NDArray[np.bool_]:
+    occupied = np.zeros((size, size), dtype=np.bool_)
+    for x0, x1, y0, y1 in rects:
+        occupied[y0 : y1 + 1, x0 : x1 + 1] = True
+    return occupied
+
+
+def open_world_boxes_m() -> tuple[tuple[float, float, float, float], ...]:
+    """The eight ``open-world`` boxes ``(cx, cy, sx, sy)`` in metres, world centred at 0."""
+    return _OPEN_WORLD_BOXES_M
+
+
+def rasterise_boxes(
+    boxes_m: tuple[tuple[float, float, float, float], ...],
+    *,
+    size_cells: int = _OPEN_WORLD_CELLS,
+    world_size_m: float = _OPEN_WORLD_SIZE_M,
+    resolution_m: float = RESOLUTION_M,
+) -> NDArray[np.bool_]:
+    """Rasterise metric boxes the way the paper built ``open-world``.
+
+    A box centred at ``c_m`` (metres, world centred on 0) with size ``s_m`` fills
+    cells ``c - hw .. c + hw`` inclusive on each axis, where
+    ``c = int((c_m + world_size_m / 2) / resolution_m)`` and
+    ``hw = int(s_m / resolution_m / 2) + 1``, clipped to the grid.
+
+    Returns
+    -------
+    (size_cells, size_cells) bool array
+        ``occupied[y, x]``.
+
+    Examples
+    --------
+    >>> int(rasterise_boxes(((0.0, 0.0, 0.2, 0.2),), size_cells=5, world_size_m=1.0).sum())
+    9
+    """
+    half_world = world_size_m / 2.0
+    occupied = np.zeros((size_cells, size_cells), dtype=np.bool_)
+    for cx_m, cy_m, sx_m, sy_m in boxes_m:
+        cx = int((cx_m + half_world) / resolution_m)
+        cy = int((cy_m + half_world) / resolution_m)
+        hx = int(sx_m / resolution_m / 2) + 1
+        hy = int(sy_m / resolution_m / 2) + 1
+        x0, x1 = max(cx - hx, 0), min(cx + hx, size_cells - 1)
+        y0, y1 = max(cy - hy, 0), min(cy + hy, size_cells - 1)
+        if x0 <= x1 and y0 <= y1:
+            occupied[y0 : y1 + 1, x0 : x1 + 1] = True
+    return occupied
+
+
+def scenario_names() -> tuple[str, ...]:
+    """Names of the built-in scenarios, in the paper's order.
+
+    >>> scenario_names()
+    ('open-world', 'narrow-corridor', 'dense', 'u-trap')
+    """
+    return ("open-world", *_RECT_SCENARIOS)
+
+
+@cache
+def _build(name: str) -> Scenario:
+    if name == "open-world":
+        half = _OPEN_WORLD_SIZE_M / 2.0
+        grid = OccupancyGrid(
+            rasterise_boxes(_OPEN_WORLD_BOXES_M),
+            resolution_m=RESOLUTION_M,
+            origin_x_m=-half,
+            origin_y_m=-half,
+            name=name,
+        )
+        return Scenario(
+            name, grid, (5, 5), (95, 95), "eight scattered boxes in a 20 m x 20 m open world"
+        )
+    size, rects, start, goal, description = _RECT_SCENARIOS[name]
+    grid = OccupancyGrid(_fill_rects(size, rects), resolution_m=RESOLUTION_M, name=name)
+    return Scenario(name, grid, start, goal, description)
+
+
+def get_scenario(name: str) -> Scenario:
+    """A built-in scenario by name, with or without the ``scenario:`` prefix.
+
+    Grids are built on first use and cached (they are immutable).
+
+    Raises
+    ------
+    ParameterError
+        Unknown name; the message lists the valid names.
+
+    Examples
+    --------
+    >>> s = get_scenario("scenario:u-trap")
+    >>> s.grid.shape, int(s.grid.occupied.sum()), s.start_cell, s.goal_cell
+    ((60, 60), 400, (0, 0), (3, 4))
+    """
+    if not isinstance(name, str):
+        raise ParameterError(f"scenario name must be a string, got {name!r}")
+    key = name.removeprefix(SCENARIO_PREFIX)
+    if key not in scenario_names():
+        raise ParameterError(
+            f"unknown scenario {name!r}; valid names are {', '.join(scenario_names())} "
+            f"(optionally prefixed with '{SCENARIO_PREFIX}')"
+        )
+    return _build(key)
