@@ -28,9 +28,9 @@ _SQRT2 = math.sqrt(2.0)
 
 
 @njit(cache=True, inline="always")
-def _heuristic(kind: int, node: int, goal_x: int, goal_y: int, width_p: int) -> float:
-    dx = abs(node % width_p - goal_x)
-    dy = abs(node // width_p - goal_y)
+def _heuristic(kind: int, dx: int, dy: int) -> float:
+    dx = abs(dx)
+    dy = abs(dy)
     if kind == 0:
         return 0.0
     if kind == 1:
@@ -47,7 +47,8 @@ def _heuristic(kind: int, node: int, goal_x: int, goal_y: int, width_p: int) -> 
 @njit(cache=True, inline="always")
 def _before(fa: float, ha: float, fb: float, hb: float) -> bool:
     # Order of the open list: smaller f first, then smaller h (deeper node).
-    return fa < fb or (fa == fb and ha < hb)
+    # Bitwise operators keep it free of branches.
+    return (fa < fb) | ((fa == fb) & (ha < hb))
 
 
 @njit(cache=True)
@@ -59,6 +60,8 @@ def best_first_search(
     start: int,
     goal: int,
     offsets: np.ndarray,
+    move_dx: np.ndarray,
+    move_dy: np.ndarray,
     step_len: np.ndarray,
     corner_a: np.ndarray,
     corner_b: np.ndarray,
@@ -97,7 +100,7 @@ def best_first_search(
 
     g[start] = 0.0
     parent[start] = -1
-    h0 = h_scale * _heuristic(h_kind, start, goal_x, goal_y, width_p)
+    h0 = h_scale * _heuristic(h_kind, start % width_p - goal_x, start // width_p - goal_y)
     heap_node[0] = start
     heap_f[0] = h0 + (prio_add[start] if use_prio else 0.0)
     heap_h[0] = h0
@@ -107,7 +110,9 @@ def best_first_search(
 
     while size > 0:
         node = heap_node[0]
-        # Pop the root: move the last entry to the top and sift it down.
+        # Pop the root. Bottom-up: walk the hole down to a leaf along the smaller
+        # child (one branch-free comparison per level), then sift the former last
+        # entry up from there; it usually belongs near the bottom.
         size -= 1
         if size > 0:
             ln = heap_node[size]
@@ -116,16 +121,25 @@ def best_first_search(
             i = 0
             while True:
                 c = 2 * i + 1
-                if c >= size:
+                if c + 1 < size:
+                    c += _before(heap_f[c + 1], heap_h[c + 1], heap_f[c], heap_h[c])
+                elif c >= size:
                     break
-                if c + 1 < size and _before(heap_f[c + 1], heap_h[c + 1], heap_f[c], heap_h[c]):
-                    c += 1
-                if _before(heap_f[c], heap_h[c], lf, lh):
-                    heap_node[i] = heap_node[c]
-                    heap_f[i] = heap_f[c]
-                    heap_h[i] = heap_h[c]
-                    pos[heap_node[i]] = i
-                    i = c
+                moved = heap_node[c]
+                heap_node[i] = moved
+                heap_f[i] = heap_f[c]
+                heap_h[i] = heap_h[c]
+                pos[moved] = i
+                i = c
+            while i > 0:
+                up = (i - 1) >> 1
+                if _before(lf, lh, heap_f[up], heap_h[up]):
+                    moved = heap_node[up]
+                    heap_node[i] = moved
+                    heap_f[i] = heap_f[up]
+                    heap_h[i] = heap_h[up]
+                    pos[moved] = i
+                    i = up
                 else:
                     break
             heap_node[i] = ln
@@ -139,6 +153,9 @@ def best_first_search(
             return STATUS_EXPANSION_LIMIT, expansions
         expansions += 1
         g_node = g[node]
+        # Offset of this node from the goal; neighbours add (move_dx, move_dy).
+        rel_x = node % width_p - goal_x
+        rel_y = node // width_p - goal_y
 
         for k in range(n_off):
             nb = node + offsets[k]
@@ -155,7 +172,7 @@ def best_first_search(
             if p == UNSEEN:
                 g[nb] = tg
                 parent[nb] = node
-                h = h_scale * _heuristic(h_kind, nb, goal_x, goal_y, width_p)
+                h = h_scale * _heuristic(h_kind, rel_x + move_dx[k], rel_y + move_dy[k])
                 f = g_weight * tg + h
                 if use_prio:
                     f += prio_add[nb]

@@ -113,6 +113,8 @@ class Neighbourhood:
     """Offset tables of one connectivity on a padded grid of width ``width_p``."""
 
     offsets: NDArray[np.int64]
+    move_dx: NDArray[np.int64]
+    move_dy: NDArray[np.int64]
     step_len: NDArray[np.float64]
     corner_a: NDArray[np.int64]
     corner_b: NDArray[np.int64]
@@ -129,7 +131,9 @@ def neighbourhood(width_p: int, connectivity: Connectivity, corner_cutting: bool
             if dx and dy:
                 corner_a[k] = dx
                 corner_b[k] = dy * width_p
-    return Neighbourhood(offsets, step_len, corner_a, corner_b)
+    move_dx = np.array([dx for dx, _ in moves], dtype=np.int64)
+    move_dy = np.array([dy for _, dy in moves], dtype=np.int64)
+    return Neighbourhood(offsets, move_dx, move_dy, step_len, corner_a, corner_b)
 
 
 def pad(values: NDArray[Any], fill: float, dtype: type[np.generic]) -> NDArray[Any]:

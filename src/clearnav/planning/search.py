@@ -141,6 +141,8 @@ def _best_first(
         s_flat,
         t_flat,
         nb.offsets,
+        nb.move_dx,
+        nb.move_dy,
         nb.step_len,
         nb.corner_a,
         nb.corner_b,
