@@ -49,7 +49,7 @@ class ClearanceMap:
     distance_cells : (H, W) float64 array
         Clearance in cells, indexed ``[y, x]``: >= 0, 0 on blocked cells, ``inf``
         where no obstacle exists. Copied and made read-only, unless it already is
-        a read-only float64 array owning its data.
+        a read-only, C-contiguous float64 array owning its data, which is shared.
     metric : {"euclidean", "manhattan", "chessboard"}
         How the distance was measured.
     resolution_m : float
@@ -75,7 +75,14 @@ class ClearanceMap:
         # `not >= 0` also catches NaN.
         if not np.all(arr >= 0):
             raise MapError("distance_cells must be >= 0 (inf allowed), got negative or NaN")
-        frozen = arr.dtype == np.float64 and arr.flags.owndata and not arr.flags.writeable
+        # clearance_map hands over a fresh array it has already locked: share it,
+        # since copying a 4096x4096 map would cost as much as a third of the EDT.
+        frozen = (
+            arr.dtype == np.float64
+            and arr.flags.c_contiguous
+            and arr.flags.owndata
+            and not arr.flags.writeable
+        )
         if not frozen:
             arr = np.array(arr, dtype=np.float64, order="C", copy=True)
             arr.setflags(write=False)
@@ -134,9 +141,15 @@ class ClearanceMap:
 
 
 def _blocked_array(grid: OccupancyGrid | ArrayLike, unknown: UnknownPolicy) -> NDArray[np.bool_]:
+    """(H, W) C-contiguous, writable bool mask private to the caller."""
     if isinstance(grid, OccupancyGrid):
         return np.ascontiguousarray(grid.blocked(unknown))
-    return _bool_grid("blocked", grid)
+    blocked = _bool_grid("blocked", grid)
+    # _bool_grid returns a fresh read-only copy that owns its data. Numba compiles
+    # read-only arrays as a separate type, so unlocking this private copy keeps one
+    # kernel specialisation (and one cache entry) for every entry point.
+    blocked.setflags(write=True)
+    return blocked
 
 
 def _distance(blocked: NDArray[np.bool_], metric: Metric) -> NDArray[np.float64]:
@@ -252,7 +265,9 @@ def euclidean_distance_transform(blocked: ArrayLike) -> NDArray[np.float64]:
     >>> euclidean_distance_transform(blocked)[:, 0]
     array([0., 1., 2., 3., 4.])
     """
-    out: NDArray[np.float64] = _distance_kernels.euclidean_distance(_bool_grid("blocked", blocked))
+    out: NDArray[np.float64] = _distance_kernels.euclidean_distance(
+        _blocked_array(blocked, "obstacle")
+    )
     return out
 
 
