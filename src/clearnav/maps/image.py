@@ -111,7 +111,8 @@ def _occupancy_from_array(file: Path, arr: NDArray[Any]) -> NDArray[np.bool_]:
     if np.any(bad):
         y, x = (int(v) for v in np.argwhere(bad)[0])
         raise MapFormatError(
-            f"{file}: values must be 0 (free) or 1 (occupied), got {arr[y, x]!r} at [y={y}, x={x}]"
+            f"{file}: values must be 0 (free) or 1 (occupied), got {arr[y, x].item()!r} "
+            f"at [y={y}, x={x}]"
         )
     return np.asarray(arr == 1, dtype=np.bool_)
 

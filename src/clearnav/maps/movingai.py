@@ -52,6 +52,7 @@ for _c in BLOCKED_CHARS:
 _FIXED_POINT_DECIMALS = 7
 _FIXED_POINT_TOLERANCE = 1e-4
 _G_SIGNIFICANT_DIGITS = 6
+_SINGLE_PRECISION_SLACK = 1e-6  # relative; the %g files' lengths went through float32
 
 
 def _read_lines(path: Path, what: str) -> list[str]:
@@ -215,20 +216,23 @@ class ScenarioEntry:
         """Absolute tolerance for comparing a computed length with ``optimal_length``.
 
         Rows printed with 7 or more decimals (``%.8f`` files) get ``1e-4``. Shorter
-        rows were printed with ``%g`` and keep only 6 significant digits (``%g``
-        also drops trailing zeros, so the number of printed decimals understates the
-        precision): half a unit of the 6th significant digit, about ``5e-6``
-        relative.
+        rows were printed with ``%g``, which keeps 6 significant digits and drops
+        trailing zeros (so the printed decimals understate the precision): they get
+        half a unit of the 6th significant digit plus ``1e-6`` relative, because
+        those lengths were summed in single precision before printing (arena2 row
+        199 prints ``76.8822`` for an exact 76.88225099). About ``5e-6`` relative.
 
         >>> ScenarioEntry(0, 29, "m.map", 8, 8, (0, 0), (1, 1), 117.77, 2).tolerance()
-        0.0005
+        0.00061777
         """
         if self.decimals >= _FIXED_POINT_DECIMALS:
             return _FIXED_POINT_TOLERANCE
         if self.optimal_length >= 1.0:
             int_digits = len(str(int(self.optimal_length)))
-            return 0.5 * 10.0 ** (int_digits - _G_SIGNIFICANT_DIGITS)
-        return 0.5 * 10.0**-_G_SIGNIFICANT_DIGITS
+            half_unit = 0.5 * 10.0 ** (int_digits - _G_SIGNIFICANT_DIGITS)
+        else:
+            half_unit = 0.5 * 10.0**-_G_SIGNIFICANT_DIGITS
+        return half_unit + _SINGLE_PRECISION_SLACK * self.optimal_length
 
 
 _SCEN_FIELDS = (

@@ -1,0 +1,1 @@
+"""Tests of clearnav.maps (map files and built-in scenarios)."""
