@@ -571,9 +571,10 @@ def write_rosmap(
             f"need 50/255 < occupied_thresh < 1 and 1/255 < free_thresh <= 50/255 (0.196)"
         )
 
+    values = grid.to_ros_values()
     image = np.full(grid.shape, _SAVED_FREE, dtype=np.uint8)
-    image[grid.unknown] = _SAVED_UNKNOWN
-    image[grid.occupied] = _SAVED_OCCUPIED
+    image[values < 0] = _SAVED_UNKNOWN
+    image[values == 100] = _SAVED_OCCUPIED
     image_path = path.with_suffix(f".{fmt}")
     # Grid row y = 0 is the bottom of the image.
     Image.fromarray(np.ascontiguousarray(image[::-1])).save(image_path)
