@@ -11,8 +11,8 @@ the vertical flip of ROS map images happens only in :mod:`clearnav.maps.rosmap`.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
-from typing import Literal
+from dataclasses import dataclass
+from typing import Literal, cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -84,7 +84,7 @@ class OccupancyGrid:
     origin_x_m: float = 0.0
     origin_y_m: float = 0.0
     origin_yaw_rad: float = 0.0
-    unknown: NDArray[np.bool_] = field(default=None)  # type: ignore[assignment]  # normalised below
+    unknown: NDArray[np.bool_] | None = None  # normalised to an array in __post_init__
     name: str = ""
 
     def __post_init__(self) -> None:
@@ -138,9 +138,14 @@ class OccupancyGrid:
         return (self.height, self.width)
 
     @property
+    def unknown_mask(self) -> NDArray[np.bool_]:
+        """(H, W) bool: cells whose state is unknown (``unknown``, typed as an array)."""
+        return cast("NDArray[np.bool_]", self.unknown)  # never None after __post_init__
+
+    @property
     def free(self) -> NDArray[np.bool_]:
         """(H, W) bool: cells known to be free."""
-        return ~(self.occupied | self.unknown)
+        return ~(self.occupied | self.unknown_mask)
 
     def blocked(self, unknown: UnknownPolicy = "obstacle") -> NDArray[np.bool_]:
         """(H, W) bool: cells a planner must not enter under the unknown-cell policy.
@@ -149,11 +154,7 @@ class OccupancyGrid:
         ``unknown="free"`` reproduces the paper, which treats them as free.
         """
         _validate.choice("unknown", unknown, UNKNOWN_POLICIES)
-        if unknown == "obstacle":
-            out = self.occupied | self.unknown
-        else:
-            out = self.occupied.copy()
-        return out
+        return self.occupied | self.unknown_mask if unknown == "obstacle" else self.occupied.copy()
 
     # -- coordinates -----------------------------------------------------------
     def contains_cell(self, x: int, y: int) -> bool:
@@ -223,7 +224,7 @@ class OccupancyGrid:
     def to_ros_values(self) -> NDArray[np.int8]:
         """(H, W) int8 ``nav_msgs/OccupancyGrid`` values: 100 occupied, 0 free, -1 unknown."""
         out = np.full(self.shape, ROS_FREE, dtype=np.int8)
-        out[self.unknown] = ROS_UNKNOWN
+        out[self.unknown_mask] = ROS_UNKNOWN
         out[self.occupied] = ROS_OCCUPIED
         return out
 
@@ -232,5 +233,5 @@ class OccupancyGrid:
         return (
             f"OccupancyGrid({label}{self.width}x{self.height} cells, "
             f"{self.resolution_m:g} m/cell, origin=({self.origin_x_m:g}, {self.origin_y_m:g}) m, "
-            f"{int(self.occupied.sum())} occupied, {int(self.unknown.sum())} unknown)"
+            f"{int(self.occupied.sum())} occupied, {int(self.unknown_mask.sum())} unknown)"
         )
