@@ -1,0 +1,1 @@
+"""The ``clearnav`` command line. See ``clearnav --help``."""

@@ -1,0 +1,37 @@
+"""Pieces shared by the CLI commands: exit codes, error reporting, JSON output."""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+from typing import Any
+
+EXIT_OK = 0
+EXIT_NO_PATH = 1
+EXIT_BAD_INPUT = 2
+
+
+class UsageError(Exception):
+    """A command-line request that makes no sense (exit code 2)."""
+
+
+def fail(message: str) -> int:
+    """Print ``clearnav: error: message`` to stderr and return the bad-input code."""
+    print(f"clearnav: error: {message}", file=sys.stderr)
+    return EXIT_BAD_INPUT
+
+
+def json_safe(value: Any) -> Any:
+    """Replace non-finite floats by None so the output is strict JSON."""
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, dict):
+        return {k: json_safe(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [json_safe(v) for v in value]
+    return value
+
+
+def print_json(obj: Any) -> None:
+    print(json.dumps(json_safe(obj), allow_nan=False))

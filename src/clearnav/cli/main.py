@@ -1,0 +1,40 @@
+"""Entry point of the ``clearnav`` command."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+
+from clearnav import __version__
+from clearnav.cli import demo, plan
+from clearnav.cli._common import UsageError, fail
+from clearnav.errors import ClearnavError
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="clearnav",
+        description="Clearance-aware path planning for mobile robots.",
+    )
+    parser.add_argument("--version", action="version", version=f"clearnav {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    plan.register(sub)
+    demo.register(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; returns the exit code (0 ok, 1 no path, 2 bad input)."""
+    args = build_parser().parse_args(argv)
+    try:
+        code: int = args.run(args)
+    except (ClearnavError, UsageError) as exc:
+        return fail(str(exc))
+    except KeyboardInterrupt:
+        return 130
+    return code
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,8 @@
+"""Figures (matplotlib). The only subpackage that imports matplotlib.
+
+Install the ``viz`` extra: ``pip install 'clearnav[viz]'``.
+"""
+
+from clearnav.viz.figures import PATH_COLOURS, plot_plan
+
+__all__ = ["PATH_COLOURS", "plot_plan"]

@@ -1,0 +1,133 @@
+"""Map, clearance heat map and planned paths, drawn in metres in the map frame."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping
+from pathlib import Path
+
+import numpy as np
+
+from clearnav.errors import ClearnavError, ParameterError
+from clearnav.grid.clearance import ClearanceMap
+from clearnav.grid.occupancy import OccupancyGrid
+from clearnav.planning.result import PlanResult
+
+try:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import ListedColormap
+except ImportError as exc:  # pragma: no cover - exercised only without the extra
+    raise ImportError(
+        "clearnav.viz needs matplotlib: install the extra with pip install 'clearnav[viz]'"
+    ) from exc
+
+__all__ = ["PATH_COLOURS", "plot_plan"]
+
+# Colour-blind-safe (Okabe–Ito), readable on the viridis heat map.
+PATH_COLOURS = ("#ffffff", "#e69f00", "#56b4e9", "#009e73", "#f0e442", "#d55e00", "#cc79a7")
+
+
+def plot_plan(
+    grid: OccupancyGrid,
+    clearance: ClearanceMap,
+    paths: Mapping[str, PlanResult],
+    out_path: str | os.PathLike[str],
+    *,
+    title: str = "",
+    start_cell: tuple[int, int] | None = None,
+    goal_cell: tuple[int, int] | None = None,
+    dpi: int = 150,
+) -> Path:
+    """Write a PNG of the map, its clearance heat map (m) and the labelled paths.
+
+    Obstacles are black, unknown cells grey, free cells coloured by clearance in
+    metres; axes are metres in the map frame with y up (cell row 0 at the bottom).
+    Returns the path written. The output folder must exist.
+    """
+    out = Path(out_path)
+    if not out.parent.is_dir():
+        raise ParameterError(f"plot folder {str(out.parent)!r} does not exist")
+    if clearance.distance_cells.shape != grid.shape:
+        raise ParameterError(
+            f"clearance shape {clearance.distance_cells.shape} differs from the grid's {grid.shape}"
+        )
+    res = grid.resolution_m
+    extent = (
+        grid.origin_x_m,
+        grid.origin_x_m + grid.width * res,
+        grid.origin_y_m,
+        grid.origin_y_m + grid.height * res,
+    )
+    aspect = grid.height / grid.width
+    fig, ax = plt.subplots(figsize=(8.0, max(3.0, min(12.0, 7.0 * aspect))), dpi=dpi)
+    try:
+        heat = np.where(
+            np.isfinite(clearance.distance_cells), clearance.distance_cells * res, np.nan
+        )
+        heat = np.ma.masked_where(grid.occupied | grid.unknown_mask, heat)
+        finite = heat.compressed()
+        vmax = float(finite.max()) if finite.size and np.isfinite(finite).any() else 1.0
+        image = ax.imshow(
+            heat, origin="lower", extent=extent, cmap="viridis", vmin=0.0, vmax=max(vmax, 1e-9)
+        )
+        fig.colorbar(image, ax=ax, label="clearance to nearest obstacle (m)", shrink=0.85)
+        layers = np.zeros(grid.shape, dtype=np.int8)
+        layers[grid.unknown_mask] = 1
+        layers[grid.occupied] = 2
+        overlay = np.ma.masked_where(layers == 0, layers)
+        ax.imshow(
+            overlay,
+            origin="lower",
+            extent=extent,
+            cmap=ListedColormap(["#9e9e9e", "#000000"]),
+            vmin=1,
+            vmax=2,
+            interpolation="nearest",
+        )
+        for k, (label, result) in enumerate(paths.items()):
+            if not result.found:
+                ax.plot(
+                    [], [], color=PATH_COLOURS[k % len(PATH_COLOURS)], label=f"{label}: no path"
+                )
+                continue
+            pts = result.path_world_m
+            ax.plot(
+                pts[:, 0],
+                pts[:, 1],
+                color=PATH_COLOURS[k % len(PATH_COLOURS)],
+                linewidth=2.2,
+                linestyle="-" if k % 2 == 0 else "--",
+                label=f"{label}: {result.length_m:.2f} m",
+                zorder=3 + k,
+            )
+        for cell, marker, name in ((start_cell, "o", "start"), (goal_cell, "*", "goal")):
+            if cell is not None:
+                wx, wy = grid.cell_to_world(*cell)
+                ax.plot(
+                    wx,
+                    wy,
+                    marker=marker,
+                    markersize=12,
+                    color="#d55e00" if name == "goal" else "#009e73",
+                    markeredgecolor="white",
+                    linestyle="none",
+                    label=name,
+                    zorder=10,
+                )
+        ax.set_xlabel("x (m)")
+        ax.set_ylabel("y (m)")
+        ax.set_xlim(extent[0], extent[1])
+        ax.set_ylim(extent[2], extent[3])
+        ax.set_title(title or grid.name or "plan")
+        ax.legend(loc="upper left", fontsize=8, framealpha=0.85)
+        fig.tight_layout()
+        try:
+            fig.savefig(out)
+        except OSError as exc:
+            raise ClearnavError(f"cannot write plot {str(out)!r}: {exc.strerror}") from None
+    finally:
+        plt.close(fig)
+    return out
