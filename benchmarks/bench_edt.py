@@ -106,7 +106,7 @@ def run(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     euclidean_distance_transform(np.eye(8, dtype=bool))
     first_call_s = time.perf_counter() - t0
-    hits = sum(kernels.euclidean_distance.stats.cache_hits.values())
+    hits = sum(kernels._row_pass.stats.cache_hits.values())
     # numba defines threading_layer without listing it in an __all__ mypy can see.
     layer = numba.threading_layer()  # type: ignore[attr-defined]
     print(

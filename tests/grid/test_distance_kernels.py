@@ -134,7 +134,7 @@ _PURE_PYTHON_SCRIPT = textwrap.dedent(
     from clearnav.grid.clearance import clearance_map
 
     # With the JIT disabled numba hands back the plain Python functions.
-    assert not hasattr(k.euclidean_distance, "py_func"), type(k.euclidean_distance)
+    assert not hasattr(k._row_pass, "py_func"), type(k._row_pass)
     assert not hasattr(k._bfs_padded, "py_func"), type(k._bfs_padded)
     rng = np.random.default_rng(5)
     grids = [rng.random((9, 13)) < 0.15, np.zeros((4, 3), dtype=bool)]
@@ -166,7 +166,7 @@ def test_pure_python_path_agrees_with_jit() -> None:
 
     from clearnav.grid.clearance import clearance_map
 
-    assert hasattr(kernels.euclidean_distance, "py_func")  # this process is compiled
+    assert hasattr(kernels._row_pass, "py_func")  # this process is compiled
     rng = np.random.default_rng(5)
     grids = [rng.random((9, 13)) < 0.15, np.zeros((4, 3), dtype=bool)]
     for blocked, pure in zip(grids, results, strict=True):
@@ -178,3 +178,13 @@ def test_pure_python_path_agrees_with_jit() -> None:
             clearance_map(blocked, border_is_obstacle=True).distance_cells,
         )
     assert np.all(np.isposinf(np.array(results[1]["edt"])))
+
+
+def test_parallel_and_serial_passes_agree() -> None:
+    blocked = np.random.default_rng(11).random((kernels.PARALLEL_MIN_CELLS // 500 + 1, 500)) < 0.1
+    assert blocked.size >= kernels.PARALLEL_MIN_CELLS
+    parallel = kernels.euclidean_distance(blocked)
+    serial = np.empty_like(parallel)
+    kernels._column_pass_serial(blocked, serial)
+    kernels._row_pass_serial(serial)
+    np.testing.assert_array_equal(parallel, serial)

@@ -128,7 +128,17 @@ def _row_pass(out: NDArray[np.float64]) -> None:
             _envelope_row(f, v, z, row)
 
 
-@njit(cache=True)
+# The same passes compiled without threads: on small maps starting the thread
+# pool costs more than the work, and on a busy machine a parallel region can wait
+# a scheduler slice (milliseconds) for its second thread.
+# (Under NUMBA_DISABLE_JIT the decorated names are the plain functions already.)
+_column_pass_serial = njit(cache=True)(getattr(_column_pass, "py_func", _column_pass))
+_row_pass_serial = njit(cache=True)(getattr(_row_pass, "py_func", _row_pass))
+
+# Maps smaller than this many cells use the serial passes.
+PARALLEL_MIN_CELLS = 512 * 512
+
+
 def euclidean_distance(blocked: NDArray[np.bool_]) -> NDArray[np.float64]:
     """Exact Euclidean distance transform (Felzenszwalb-Huttenlocher 2012).
 
@@ -143,8 +153,12 @@ def euclidean_distance(blocked: NDArray[np.bool_]) -> NDArray[np.float64]:
         Distance in cells from each cell centre to the nearest blocked cell centre.
     """
     out = np.empty(blocked.shape, dtype=np.float64)
-    _column_pass(blocked, out)
-    _row_pass(out)
+    if blocked.size >= PARALLEL_MIN_CELLS:
+        _column_pass(blocked, out)
+        _row_pass(out)
+    else:
+        _column_pass_serial(blocked, out)
+        _row_pass_serial(out)
     return out
 
 
