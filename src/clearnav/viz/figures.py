@@ -18,6 +18,7 @@ try:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib import patheffects
     from matplotlib.colors import ListedColormap
 except ImportError as exc:  # pragma: no cover - exercised only without the extra
     raise ImportError(
@@ -102,6 +103,8 @@ def plot_plan(
                 linestyle="-" if k % 2 == 0 else "--",
                 label=f"{label}: {result.length_m:.2f} m",
                 zorder=3 + k,
+                # A dark outline keeps light colours visible on the heat map and legend.
+                path_effects=[patheffects.withStroke(linewidth=4.0, foreground="#202020")],
             )
         for cell, marker, name in ((start_cell, "o", "start"), (goal_cell, "*", "goal")):
             if cell is not None:
@@ -122,7 +125,13 @@ def plot_plan(
         ax.set_xlim(extent[0], extent[1])
         ax.set_ylim(extent[2], extent[3])
         ax.set_title(title or grid.name or "plan")
-        ax.legend(loc="upper left", fontsize=8, framealpha=0.85)
+        ax.legend(
+            loc="upper center",
+            bbox_to_anchor=(0.5, -0.09),
+            ncol=min(3, len(paths) + 2),
+            fontsize=8,
+            frameon=False,
+        )
         fig.tight_layout()
         try:
             fig.savefig(out)
