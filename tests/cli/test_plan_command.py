@@ -1,0 +1,232 @@
+"""``clearnav plan`` and ``clearnav demo``: the flag and JSON contract, exit codes, errors."""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from clearnav.cli.main import main
+from clearnav.grid import OccupancyGrid
+from clearnav.maps import write_rosmap
+
+REQUIRED_KEYS = {
+    "status",
+    "path",
+    "length",
+    "length_m",
+    "cost",
+    "expansions",
+    "time_ms",
+    "clearance_ms",
+    "min_clearance",
+    "mean_clearance",
+}
+
+
+def run_json(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, dict[str, object]]:
+    code = main([*argv, "--json"])
+    out = capsys.readouterr().out
+    return code, json.loads(out)
+
+
+def run_error(capsys: pytest.CaptureFixture[str], *argv: str) -> str:
+    code = main(list(argv))
+    captured = capsys.readouterr()
+    assert code == 2, captured
+    assert "Traceback" not in captured.err
+    assert captured.err.startswith("clearnav: error: ")
+    return captured.err
+
+
+def test_plan_json_has_the_contract_keys(capsys: pytest.CaptureFixture[str]) -> None:
+    code, data = run_json(
+        capsys, "plan", "scenario:open-world", "--start", "5", "5", "--goal", "95", "95"
+    )
+    assert code == 0
+    assert data.keys() >= REQUIRED_KEYS
+    assert data["status"] == "found"
+    path = data["path"]
+    assert isinstance(path, list) and path[0] == [5, 5] and path[-1] == [95, 95]
+    assert data["planner"] == "clearance-astar" and data["lambda"] == 8.0
+    assert data["length_m"] == pytest.approx(float(data["length"]) * 0.2)  # type: ignore[arg-type]
+    assert float(data["cost"]) > float(data["length"])  # type: ignore[arg-type]
+    assert float(data["time_ms"]) > 0 and float(data["clearance_ms"]) > 0  # type: ignore[arg-type]
+
+
+def test_plan_text_output(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["plan", "scenario:dense", "--start", "0", "0", "--goal", "30", "30"]) == 0
+    out = capsys.readouterr().out
+    assert "clearance-astar λ=8 on dense" in out and "expansions" in out
+
+
+def test_world_coordinates_use_the_map_origin(capsys: pytest.CaptureFixture[str]) -> None:
+    # open-world: origin (-10, -10) m, 0.2 m/cell, so cell (5, 5) spans [-9, -8.8).
+    code, data = run_json(
+        capsys, "plan", "scenario:open-world", "--world", "--start", "-8.9", "-8.9",
+        "--goal", "9.1", "9.1", "--planner", "astar",
+    )  # fmt: skip
+    assert code == 0
+    assert data["start"] == [5, 5] and data["goal"] == [95, 95]
+
+
+def test_compat_seed_reproduces_a_paper_row(capsys: pytest.CaptureFixture[str]) -> None:
+    code, data = run_json(
+        capsys, "plan", "scenario:open-world", "--start", "5", "5", "--goal", "95", "95",
+        "--compat", "seed", "--lambda", "10",
+    )  # fmt: skip
+    assert code == 0
+    assert round(float(data["length"]), 2) == 137.82  # type: ignore[arg-type]
+    assert data["min_clearance"] == 3.0
+    assert round(float(data["mean_clearance"]), 2) == 8.51  # type: ignore[arg-type]
+    assert data["clearance_metric"] == "manhattan"
+
+
+def test_every_planner_runs(capsys: pytest.CaptureFixture[str]) -> None:
+    lengths = {}
+    for planner in ("astar", "dijkstra", "bfs", "gbfs", "clearance-astar"):
+        code, data = run_json(
+            capsys, "plan", "scenario:dense", "--start", "0", "0", "--goal", "30", "30",
+            "--planner", planner,
+        )  # fmt: skip
+        assert code == 0, planner
+        lengths[planner] = float(data["length"])  # type: ignore[arg-type]
+    assert lengths["astar"] == pytest.approx(lengths["dijkstra"])
+    assert lengths["gbfs"] >= lengths["astar"] - 1e-9
+    assert lengths["clearance-astar"] >= lengths["astar"] - 1e-9
+
+
+def test_robot_radius_sets_d_min(capsys: pytest.CaptureFixture[str]) -> None:
+    code, data = run_json(
+        capsys, "plan", "scenario:open-world", "--start", "5", "5", "--goal", "95", "95",
+        "--robot-radius", "0.4",
+    )  # fmt: skip
+    assert code == 0
+    assert data["d_min"] == pytest.approx(2.0)
+    assert float(data["min_clearance"]) >= 2.0  # type: ignore[arg-type]
+
+
+def test_no_path_exits_1(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    grid = np.zeros((5, 5), dtype=bool)
+    grid[:, 2] = True
+    np.save(tmp_path / "wall.npy", grid)
+    code, data = run_json(
+        capsys, "plan", str(tmp_path / "wall.npy"), "--start", "0", "0", "--goal", "4", "4"
+    )
+    assert code == 1
+    assert data["status"] == "no_path"
+    assert data["path"] == [] and data["cost"] is None
+
+
+def test_expansion_limit_exits_1(capsys: pytest.CaptureFixture[str]) -> None:
+    code, data = run_json(
+        capsys, "plan", "scenario:open-world", "--start", "5", "5", "--goal", "95", "95",
+        "--max-expansions", "3",
+    )  # fmt: skip
+    assert code == 1 and data["status"] == "expansion_limit"
+
+
+def test_rosmap_with_unknown_policy(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    occupied = np.zeros((4, 6), dtype=bool)
+    unknown = np.zeros((4, 6), dtype=bool)
+    unknown[:, 3] = True
+    write_rosmap(OccupancyGrid(occupied, resolution_m=0.1, unknown=unknown), tmp_path / "m.yaml")
+    args = [
+        "plan",
+        str(tmp_path / "m.yaml"),
+        "--start",
+        "0",
+        "0",
+        "--goal",
+        "5",
+        "0",
+        "--planner",
+        "astar",
+    ]
+    code, _ = run_json(capsys, *args)
+    assert code == 1
+    code, data = run_json(capsys, *args, "--unknown", "free")
+    assert code == 0 and data["length"] == 5.0
+
+
+def test_plot_writes_a_png(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "plan.png"
+    assert (
+        main(
+            ["plan", "scenario:u-trap", "--start", "0", "0", "--goal", "3", "4", "--plot", str(out)]
+        )
+        == 0
+    )
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.mark.parametrize(
+    ("argv", "fragment"),
+    [
+        (["plan", "missing.yaml", "--start", "0", "0", "--goal", "1", "1"], "missing.yaml"),
+        (["plan", "scenario:nope", "--start", "0", "0", "--goal", "1", "1"], "unknown scenario"),
+        (["plan", "scenario:dense", "--start", "-1", "0", "--goal", "1", "1"], "outside the 60x60 map"),
+        (["plan", "scenario:dense", "--start", "0", "0", "--goal", "15", "15"], "occupied cell"),
+        (["plan", "scenario:dense", "--start", "0.5", "0", "--goal", "1", "1"], "must be integers"),
+        (["plan", "scenario:dense", "--start", "0", "0", "--goal", "30", "30", "--lambda", "nan"], "weight"),
+        (["plan", "scenario:dense", "--start", "0", "0", "--goal", "30", "30", "--lambda", "-1"], "weight"),
+        (["plan", "scenario:dense", "--start", "0", "0", "--goal", "30", "30", "--d-min", "-2"], "min_clearance"),
+        (["plan", "scenario:dense", "--start", "0", "0", "--goal", "30", "30", "--robot-radius", "nan"], "radius"),
+        (["plan", "scenario:dense", "--start", "0", "0", "--goal", "30", "30", "--robot-radius", "-1"], "radius"),
+        (["plan", "scenario:dense", "--start", "0", "0", "--goal", "30", "30", "--d-min", "5"], "clearance"),
+        (["plan", "scenario:dense", "--start", "0", "0", "--goal", "30", "30", "--planner", "astar", "--lambda", "2"], "clearance-astar only"),
+        (["plan", "scenario:dense", "--start", "0", "0", "--goal", "30", "30", "--heuristic", "manhattan"], "overestimates"),
+        (["plan", "scenario:dense", "--start", "0", "0", "--goal", "30", "30", "--compat", "seed", "--penalty", "path"], "--penalty"),
+        (["plan", "scenario:dense", "--start", "0", "0", "--goal", "30", "30", "--compat", "seed", "--planner", "bfs"], "astar and clearance-astar"),
+        (["plan", "scenario:dense", "--start", "0", "0", "--goal", "30", "30", "--max-expansions", "0"], "max_expansions"),
+        (["plan", "scenario:dense", "--start", "0", "0", "--goal", "30", "30", "--plot", "/no/such/dir/x.png"], "does not exist"),
+        (["plan", "scenario:open-world", "--world", "--start", "50", "0", "--goal", "1", "1"], "outside"),
+    ],
+)  # fmt: skip
+def test_bad_input_exits_2_with_a_message(
+    argv: list[str], fragment: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert fragment in run_error(capsys, *argv)
+
+
+def test_malformed_yaml_exits_2(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("image: [unclosed\n")
+    assert "bad.yaml" in run_error(
+        capsys, "plan", str(bad), "--start", "0", "0", "--goal", "1", "1"
+    )
+
+
+def test_argparse_errors_exit_2(capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit) as exc:
+        main(["plan", "scenario:dense", "--start", "0", "0"])
+    assert exc.value.code == 2
+
+
+def test_entry_point_in_a_subprocess(tmp_path: Path) -> None:
+    proc = subprocess.run(
+        [str(Path(sys.executable).with_name("clearnav")), "plan", "scenario:u-trap", "--start", "0", "0",
+         "--goal", "3", "4", "--planner", "astar", "--json"],
+        capture_output=True, text=True, timeout=120, check=False,
+    )  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    data = json.loads(proc.stdout)
+    assert math.isclose(data["length"], 1 + 3 * math.sqrt(2.0))
+
+
+def test_demo_writes_its_figure(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["demo", "--out", str(tmp_path / "demo")]) == 0
+    out = capsys.readouterr().out
+    assert "A*" in out and "Clearance A*" in out
+    assert (tmp_path / "demo" / "open_world.png").stat().st_size > 10_000
+
+
+def test_demo_output_folder_error(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    assert "cannot create output folder" in run_error(capsys, "demo", "--out", str(blocker / "sub"))
