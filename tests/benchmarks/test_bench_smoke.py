@@ -1,0 +1,43 @@
+"""Smoke tests of the benchmark helpers: the baselines must solve the same problem as clearnav.
+
+No timing here; the benchmarks themselves live in ``benchmarks/`` (``make bench``).
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))
+
+from _common import far_apart_query, path_length_cells, random_grid
+from bench_heapq_baseline import heapq_astar
+from clearnav.planning import astar
+
+
+def test_heapq_baseline_matches_clearnav_cost() -> None:
+    blocked = random_grid(64, 0.2, 7)
+    query = far_apart_query(blocked)
+    base = heapq_astar(blocked.tolist(), query.start, query.goal)
+    plan = astar(blocked, query.start, query.goal)
+    assert plan.found
+    assert base.cost == pytest.approx(plan.cost, rel=1e-12)
+    assert path_length_cells(np.array(base.path)) == pytest.approx(plan.cost, rel=1e-12)
+
+
+def test_same_cost_peers_agree_on_a_small_map() -> None:
+    pytest.importorskip("tcod")
+    pytest.importorskip("skimage")
+    pytest.importorskip("pyastar2d")
+    from bench_astar_peers import PeersConfig, corner_cutting_probe, run
+
+    cut = corner_cutting_probe()
+    assert not cut["clearnav"]
+    assert not cut["tcod CustomGraph (condition)"]
+    assert not cut["scipy csgraph"]
+    result = run(PeersConfig(size_cells=48, repeats=1))
+    assert result["peers"]["tcod"]["rel_diff_path_length"] < 1e-9
+    assert result["peers"]["csgraph"]["rel_diff_cost"] < 1e-9
