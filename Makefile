@@ -26,7 +26,7 @@ lint: $(STAMP)
 	$(BIN)/mypy
 
 test: $(STAMP) lint
-	$(BIN)/python -m pytest -n 2 --dist loadgroup
+	$(BIN)/python -m pytest -n 2 --doctest-modules src/clearnav tests
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run_all.py

@@ -226,7 +226,7 @@ def dijkstra(
     """Shortest path by Dijkstra's algorithm (uniform-cost search, no heuristic).
 
     >>> dijkstra(np.zeros((5, 5), dtype=bool), (0, 0), (4, 2)).path_cells.tolist()
-    [[0, 0], [1, 1], [2, 2], [3, 2], [4, 2]]
+    [[0, 0], [1, 0], [2, 0], [3, 1], [4, 2]]
     """
     return _best_first(
         grid,
