@@ -11,6 +11,11 @@ import os
 from pathlib import Path
 
 import pytest
+from hypothesis import settings
+
+# No deadline: the first example of a test pays numba's cache load.
+settings.register_profile("clearnav", max_examples=150, deadline=None)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "clearnav"))
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 

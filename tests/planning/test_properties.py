@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import given
 from hypothesis import strategies as st
 
 from clearnav.grid import clearance_map
@@ -20,9 +20,6 @@ from clearnav.planning import (
 )
 from planning.oracle import bfs_steps, dijkstra_cost, path_is_legal
 from strategies import grids_with_endpoints
-
-settings.register_profile("clearnav", max_examples=150, deadline=None)
-settings.load_profile("clearnav")
 
 
 @given(grids_with_endpoints(), st.sampled_from([4, 8]), st.booleans())
