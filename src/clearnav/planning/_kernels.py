@@ -217,6 +217,159 @@ def best_first_search(
     return STATUS_NO_PATH, expansions
 
 
+@njit(cache=True, inline="always")
+def _bit_length(x: np.uint64, scratch_f: np.ndarray, scratch_u: np.ndarray) -> int:
+    """Exact bit length of ``x``: the exponent of a double that holds it exactly."""
+    if x == 0:
+        return 0
+    shift = 0
+    if x >= np.uint64(1 << 53):
+        x = x >> np.uint64(11)
+        shift = 11
+    scratch_f[0] = float(x)
+    return int((scratch_u[0] >> np.uint64(52)) - np.uint64(1022)) + shift
+
+
+@njit(cache=True)
+def monotone_search(
+    passable: np.ndarray,
+    width_p: int,
+    start: int,
+    goal: int,
+    offsets: np.ndarray,
+    move_dx: np.ndarray,
+    move_dy: np.ndarray,
+    step_len: np.ndarray,
+    corner_a: np.ndarray,
+    corner_b: np.ndarray,
+    h_kind: int,
+    max_expansions: int,
+    g: np.ndarray,
+    parent: np.ndarray,
+    closed: np.ndarray,
+) -> tuple[int, int]:
+    """A* (or Dijkstra, ``h_kind = 0``) with a consistent heuristic, on a radix heap.
+
+    With a consistent heuristic the popped priorities never decrease, which is
+    what a radix heap (Ahuja, Mehlhorn, Orlin, Tarjan 1990) needs. Keys are the
+    IEEE bit patterns of the non-negative float64 priorities, which order like the
+    numbers; an item sits in the bucket given by the highest bit where its key
+    differs from the last popped one. Bucket 0 (keys equal to the last popped) is
+    a LIFO stack, the deterministic tie-break. Uniform step costs make many exact
+    ties, which this handles in O(1); rounding can put a new key an ulp below the
+    last popped one, and such keys are clamped to it.
+
+    Entries are never moved inside the queue: improving a node pushes a new entry
+    and the stale one is skipped when popped (``closed``). ``g`` must be filled
+    with +inf and ``closed`` with 0. Returns (status, expansions).
+    """
+    cap = 4096
+    item_key = np.empty(cap, np.uint64)
+    item_node = np.empty(cap, np.int32)
+    item_next = np.empty(cap, np.int32)
+    free = -1
+    used = 0
+    head = np.full(65, -1, np.int32)
+    key_f = np.empty(1, np.float64)
+    key_u = key_f.view(np.uint64)
+    scratch_f = np.empty(1, np.float64)
+    scratch_u = scratch_f.view(np.uint64)
+    goal_x = goal % width_p
+    goal_y = goal // width_p
+    n_off = offsets.shape[0]
+
+    g[start] = 0.0
+    parent[start] = -1
+    key_f[0] = _heuristic(h_kind, start % width_p - goal_x, start // width_p - goal_y)
+    last = key_u[0]
+    item_key[0] = last
+    item_node[0] = start
+    item_next[0] = -1
+    used = 1
+    head[0] = 0
+    count = 1
+    expansions = 0
+    while count > 0:
+        if head[0] == -1:
+            # Refill bucket 0: the smallest key of the lowest non-empty bucket
+            # becomes the new reference, and that bucket's items move down.
+            b = 1
+            while head[b] == -1:
+                b += 1
+            it = head[b]
+            smallest = item_key[it]
+            while it != -1:
+                if item_key[it] < smallest:
+                    smallest = item_key[it]
+                it = item_next[it]
+            last = smallest
+            it = head[b]
+            head[b] = -1
+            while it != -1:
+                following = item_next[it]
+                bucket = _bit_length(item_key[it] ^ last, scratch_f, scratch_u)
+                item_next[it] = head[bucket]
+                head[bucket] = it
+                it = following
+        it = head[0]
+        head[0] = item_next[it]
+        node = item_node[it]
+        item_next[it] = free
+        free = it
+        count -= 1
+        if closed[node] != 0:
+            continue
+        closed[node] = 1
+        if node == goal:
+            return STATUS_FOUND, expansions
+        if expansions >= max_expansions:
+            return STATUS_EXPANSION_LIMIT, expansions
+        expansions += 1
+        g_node = g[node]
+        rel_x = node % width_p - goal_x
+        rel_y = node // width_p - goal_y
+        for k in range(n_off):
+            nb = node + offsets[k]
+            if passable[nb] == 0 or closed[nb] != 0:
+                continue
+            ca = corner_a[k]
+            if ca != 0 and (passable[node + ca] == 0 or passable[node + corner_b[k]] == 0):
+                continue
+            tg = g_node + step_len[k]
+            if tg >= g[nb]:
+                continue
+            g[nb] = tg
+            parent[nb] = node
+            key_f[0] = tg + _heuristic(h_kind, rel_x + move_dx[k], rel_y + move_dy[k])
+            key = key_u[0]
+            if key < last:
+                key = last
+            if free != -1:
+                it = free
+                free = item_next[it]
+            else:
+                if used == cap:
+                    cap *= 2
+                    grown_key = np.empty(cap, np.uint64)
+                    grown_node = np.empty(cap, np.int32)
+                    grown_next = np.empty(cap, np.int32)
+                    grown_key[:used] = item_key[:used]
+                    grown_node[:used] = item_node[:used]
+                    grown_next[:used] = item_next[:used]
+                    item_key = grown_key
+                    item_node = grown_node
+                    item_next = grown_next
+                it = used
+                used += 1
+            item_key[it] = key
+            item_node[it] = nb
+            bucket = _bit_length(key ^ last, scratch_f, scratch_u)
+            item_next[it] = head[bucket]
+            head[bucket] = it
+            count += 1
+    return STATUS_NO_PATH, expansions
+
+
 @njit(cache=True)
 def breadth_first_search(
     passable: np.ndarray,

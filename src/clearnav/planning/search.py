@@ -129,31 +129,54 @@ def _best_first(
     width_p = grid.width + 2
     nb = neighbourhood(width_p, conn, corner_cutting)
     n = passable.shape[0]
-    g = np.empty(n, dtype=np.float64)
-    parent = np.empty(n, dtype=np.int32)
-    pos = np.full(n, _kernels.UNSEEN, dtype=np.int32)
     s_flat, t_flat = flat(s, width_p), flat(t, width_p)
-    status, expansions = _kernels.best_first_search(
-        passable,
-        step_mult,
-        prio_add,
-        width_p,
-        s_flat,
-        t_flat,
-        nb.offsets,
-        nb.move_dx,
-        nb.move_dy,
-        nb.step_len,
-        nb.corner_a,
-        nb.corner_b,
-        h_code,
-        h_scale,
-        g_weight,
-        budget,
-        g,
-        parent,
-        pos,
-    )
+    parent = np.empty(n, dtype=np.int32)
+    if g_weight == 1.0 and admissible and step_mult.size == 0 and prio_add.size == 0:
+        # Uniform step costs with a consistent heuristic (every admissible one here
+        # is): priorities never decrease, and the radix-heap kernel is faster.
+        g = np.full(n, math.inf, dtype=np.float64)
+        closed = np.zeros(n, dtype=np.uint8)
+        status, expansions = _kernels.monotone_search(
+            passable,
+            width_p,
+            s_flat,
+            t_flat,
+            nb.offsets,
+            nb.move_dx,
+            nb.move_dy,
+            nb.step_len,
+            nb.corner_a,
+            nb.corner_b,
+            h_code,
+            budget,
+            g,
+            parent,
+            closed,
+        )
+    else:
+        g = np.empty(n, dtype=np.float64)
+        pos = np.full(n, _kernels.UNSEEN, dtype=np.int32)
+        status, expansions = _kernels.best_first_search(
+            passable,
+            step_mult,
+            prio_add,
+            width_p,
+            s_flat,
+            t_flat,
+            nb.offsets,
+            nb.move_dx,
+            nb.move_dy,
+            nb.step_len,
+            nb.corner_a,
+            nb.corner_b,
+            h_code,
+            h_scale,
+            g_weight,
+            budget,
+            g,
+            parent,
+            pos,
+        )
     cost = float(g[t_flat]) if status == _kernels.STATUS_FOUND else math.inf
     return make_result(
         grid=grid,
