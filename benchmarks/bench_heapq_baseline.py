@@ -139,14 +139,24 @@ def run(config: BaselineConfig | None = None) -> dict[str, Any]:
     base: BaselineResult = out["baseline"]
     octile, euclid = out["octile"], out["euclidean"]
     speedup = ms["heapq"] / ms["clearnav_euclid"]
+    # Two readings of the target, both reported: clearnav's A* as shipped (octile
+    # heuristic, its default) against the paper-style baseline, and the strict
+    # like-for-like one with the baseline's Euclidean heuristic.
     checks = [
         Check(
-            target=f"A* {cfg.size_cells}² speed-up vs pure-Python heapq A*",
+            target=f"A* {cfg.size_cells}² speed-up vs pure-Python heapq A* (clearnav defaults)",
+            value=ms["heapq"] / ms["clearnav_octile"],
+            unit="x",
+            op=">=",
+            threshold=cfg.min_speedup,
+        ),
+        Check(
+            target=f"A* {cfg.size_cells}² speed-up vs pure-Python heapq A* (same Euclidean h)",
             value=speedup,
             unit="x",
             op=">=",
             threshold=cfg.min_speedup,
-        )
+        ),
     ]
     return {
         "config": asdict(cfg),

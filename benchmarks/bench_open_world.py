@@ -68,6 +68,13 @@ def run(config: OpenWorldConfig | None = None) -> dict[str, Any]:
         finally:
             numba.set_num_threads(threads)
 
+    def end_to_end_priority() -> None:
+        # The paper's formulation (penalty in f only) on clearnav's exact clearance map.
+        clearance = clearance_map(grid, metric="euclidean")
+        out["priority"] = clearance_astar(
+            grid, start, goal, weight=cfg.weight, penalty="priority", clearance=clearance
+        )
+
     def map_only() -> None:
         out["clearance"] = clearance_map(grid, metric="euclidean")
 
@@ -81,6 +88,7 @@ def run(config: OpenWorldConfig | None = None) -> dict[str, Any]:
         {
             "e2e": end_to_end,
             "e2e_1_thread": end_to_end_one_thread,
+            "e2e_priority": end_to_end_priority,
             "map": map_only,
             "search": search_only,
         },
@@ -117,12 +125,19 @@ def run(config: OpenWorldConfig | None = None) -> dict[str, Any]:
         )
     checks = [
         Check(
-            target=f"Open World clearance map + Clearance A* (λ={cfg.weight:g}) median",
+            target=f"Open World clearance map + Clearance A* (λ={cfg.weight:g}, path) median",
             value=e2e_ms,
             unit="ms",
             op="<=",
             threshold=cfg.max_median_ms,
-        )
+        ),
+        Check(
+            target=f"Open World clearance map + Clearance A* (λ={cfg.weight:g}, priority) median",
+            value=median_ms(e2e_times["e2e_priority"]),
+            unit="ms",
+            op="<=",
+            threshold=cfg.max_median_ms,
+        ),
     ]
     return {
         "config": asdict(cfg),
@@ -130,6 +145,11 @@ def run(config: OpenWorldConfig | None = None) -> dict[str, Any]:
         "end_to_end_median_ms": e2e_ms,
         "end_to_end_p90_ms": float(np.percentile(e2e_times["e2e"], 90) * 1e3),
         "end_to_end_one_numba_thread_median_ms": median_ms(e2e_times["e2e_1_thread"]),
+        "end_to_end_priority_median_ms": median_ms(e2e_times["e2e_priority"]),
+        "priority_plan": {
+            "length_cells": out["priority"].length_cells,
+            "expansions": out["priority"].expansions,
+        },
         "clearance_map_median_ms": median_ms(e2e_times["map"]),
         "clearance_astar_median_ms": median_ms(e2e_times["search"]),
         "numba_threads": threads,
