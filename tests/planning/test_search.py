@@ -326,3 +326,12 @@ def test_golden_expansions_are_stable() -> None:
 
 
 GOLDEN_ASTAR = (1278, 92)
+
+
+def test_maps_beyond_int32_indices_are_refused() -> None:
+    from clearnav.errors import MapError
+    from clearnav.planning._prepare import check_index_range
+
+    check_index_range(46_000, 46_000)  # 2.1e9 padded cells: still fits
+    with pytest.raises(MapError, match=r"too large to plan on"):
+        check_index_range(46_400, 46_400)

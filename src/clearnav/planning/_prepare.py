@@ -20,6 +20,7 @@ from clearnav import _validate
 from clearnav.errors import (
     CellBlockedError,
     InsufficientClearanceError,
+    MapError,
     OutOfBoundsError,
     ParameterError,
 )
@@ -42,11 +43,24 @@ _STATUS = {
 _ORDER_8: tuple[Cell, ...] = ((0, 1), (0, -1), (1, 0), (-1, 0), (1, 1), (1, -1), (-1, 1), (-1, -1))
 
 
+# The kernels index cells and heap slots with int32.
+MAX_PADDED_CELLS = 2**31 - 1
+
+
+def check_index_range(height: int, width: int) -> None:
+    """Refuse maps whose padded cell count does not fit the kernels' int32 indices."""
+    if (height + 2) * (width + 2) > MAX_PADDED_CELLS:
+        raise MapError(
+            f"a {width}x{height} map is too large to plan on: (W + 2)(H + 2) must be at most "
+            f"{MAX_PADDED_CELLS} cells (int32 indices); crop or downsample it"
+        )
+
+
 def as_grid(grid: OccupancyGrid | ArrayLike) -> OccupancyGrid:
     """An OccupancyGrid as is; a 2-D bool array (True = blocked) as a 1 m/cell grid."""
-    if isinstance(grid, OccupancyGrid):
-        return grid
-    return OccupancyGrid(np.asarray(grid))
+    out = grid if isinstance(grid, OccupancyGrid) else OccupancyGrid(np.asarray(grid))
+    check_index_range(out.height, out.width)
+    return out
 
 
 def as_cell(name: str, value: object) -> Cell:
