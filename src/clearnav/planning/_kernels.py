@@ -44,6 +44,14 @@ def _heuristic(kind: int, dx: int, dy: int) -> float:
     return float(max(dx, dy))
 
 
+@njit(cache=True)
+def _grown(values: np.ndarray, used: int, capacity: int) -> np.ndarray:
+    """A larger copy of a growable queue array: its first ``used`` entries, ``capacity`` slots."""
+    out = np.empty(capacity, values.dtype)
+    out[:used] = values[:used]
+    return out
+
+
 @njit(cache=True, inline="always")
 def _before(fa: float, ha: float, fb: float, hb: float) -> bool:
     # Order of the open list: smaller f first, then smaller h (deeper node).
@@ -178,15 +186,9 @@ def best_first_search(
                     f += prio_add[nb]
                 if size == cap:
                     cap *= 2
-                    grown_node = np.empty(cap, np.int32)
-                    grown_f = np.empty(cap, np.float64)
-                    grown_h = np.empty(cap, np.float64)
-                    grown_node[:size] = heap_node[:size]
-                    grown_f[:size] = heap_f[:size]
-                    grown_h[:size] = heap_h[:size]
-                    heap_node = grown_node
-                    heap_f = grown_f
-                    heap_h = grown_h
+                    heap_node = _grown(heap_node, size, cap)
+                    heap_f = _grown(heap_f, size, cap)
+                    heap_h = _grown(heap_h, size, cap)
                 i = size
                 size += 1
             elif tg < g[nb]:
@@ -350,15 +352,9 @@ def monotone_search(
             else:
                 if used == cap:
                     cap *= 2
-                    grown_key = np.empty(cap, np.uint64)
-                    grown_node = np.empty(cap, np.int32)
-                    grown_next = np.empty(cap, np.int32)
-                    grown_key[:used] = item_key[:used]
-                    grown_node[:used] = item_node[:used]
-                    grown_next[:used] = item_next[:used]
-                    item_key = grown_key
-                    item_node = grown_node
-                    item_next = grown_next
+                    item_key = _grown(item_key, used, cap)
+                    item_node = _grown(item_node, used, cap)
+                    item_next = _grown(item_next, used, cap)
                 it = used
                 used += 1
             item_key[it] = key
@@ -510,15 +506,9 @@ def seed_search(
                 key = (nb % width_p) * height_p + nb // width_p
                 if size == cap:
                     cap *= 2
-                    grown_f = np.empty(cap, np.float64)
-                    grown_k = np.empty(cap, np.int64)
-                    grown_n = np.empty(cap, np.int32)
-                    grown_f[:size] = heap_f[:size]
-                    grown_k[:size] = heap_k[:size]
-                    grown_n[:size] = heap_n[:size]
-                    heap_f = grown_f
-                    heap_k = grown_k
-                    heap_n = grown_n
+                    heap_f = _grown(heap_f, size, cap)
+                    heap_k = _grown(heap_k, size, cap)
+                    heap_n = _grown(heap_n, size, cap)
                 i = size
                 size += 1
                 while i > 0:

@@ -24,7 +24,7 @@ from clearnav.errors import (
     OutOfBoundsError,
     ParameterError,
 )
-from clearnav.grid.occupancy import OccupancyGrid
+from clearnav.grid.occupancy import OccupancyGrid, UnknownPolicy
 from clearnav.planning import _kernels
 from clearnav.planning.heuristics import CONNECTIVITIES, Connectivity
 from clearnav.planning.result import PlanResult, PlanStatus
@@ -120,6 +120,38 @@ def check_connectivity(connectivity: object) -> Connectivity:
 def check_budget(max_expansions: int | None) -> int:
     out = _validate.positive_int("max_expansions", max_expansions, allow_none=True)
     return NO_LIMIT if out is None else out
+
+
+@dataclass(frozen=True)
+class Request:
+    """A validated query: the grid, its blocked mask, the endpoints and the budget."""
+
+    grid: OccupancyGrid
+    blocked: NDArray[np.bool_]
+    start: Cell
+    goal: Cell
+    budget: int
+
+
+def validate_request(
+    grid_in: OccupancyGrid | ArrayLike,
+    start: object,
+    goal: object,
+    *,
+    unknown: UnknownPolicy,
+    max_expansions: int | None,
+    clearance: NDArray[np.float64] | None = None,
+    min_clearance: float = 0.0,
+) -> Request:
+    """Check every part of a query once, raising the typed error each deserves."""
+    grid = as_grid(grid_in)
+    budget = check_budget(max_expansions)
+    s = as_cell("start", start)
+    t = as_cell("goal", goal)
+    blocked = grid.blocked(unknown)
+    check_endpoint("start", s, grid, blocked, clearance, min_clearance)
+    check_endpoint("goal", t, grid, blocked, clearance, min_clearance)
+    return Request(grid, blocked, s, t, budget)
 
 
 @dataclass(frozen=True)

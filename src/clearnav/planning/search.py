@@ -31,15 +31,13 @@ from clearnav.grid.clearance import ClearanceMap, Metric, clearance_map
 from clearnav.grid.occupancy import OccupancyGrid, UnknownPolicy
 from clearnav.planning import _kernels
 from clearnav.planning._prepare import (
-    as_cell,
     as_grid,
-    check_budget,
     check_connectivity,
-    check_endpoint,
     flat,
     make_result,
     neighbourhood,
     pad,
+    validate_request,
 )
 from clearnav.planning.heuristics import (
     Connectivity,
@@ -97,13 +95,17 @@ def _best_first(
             "costs √2 < 2), so the path would not be optimal; use 'octile' or 'euclidean', "
             "or pass allow_inadmissible=True to accept a suboptimal path"
         )
-    budget = check_budget(max_expansions)
-    s = as_cell("start", start)
-    t = as_cell("goal", goal)
-    blocked = grid.blocked(unknown)
     distance = None if clearance is None else clearance.distance_cells
-    check_endpoint("start", s, grid, blocked, distance, min_clearance)
-    check_endpoint("goal", t, grid, blocked, distance, min_clearance)
+    req = validate_request(
+        grid,
+        start,
+        goal,
+        unknown=unknown,
+        max_expansions=max_expansions,
+        clearance=distance,
+        min_clearance=min_clearance,
+    )
+    blocked, s, t, budget = req.blocked, req.start, req.goal, req.budget
 
     started = time.perf_counter()
     free = ~blocked
@@ -319,14 +321,9 @@ def bfs(
     >>> len(r.path_cells), r.cost
     (5, 4.0)
     """
-    g = as_grid(grid)
     conn = check_connectivity(connectivity)
-    budget = check_budget(max_expansions)
-    s = as_cell("start", start)
-    t = as_cell("goal", goal)
-    blocked = g.blocked(unknown)
-    check_endpoint("start", s, g, blocked)
-    check_endpoint("goal", t, g, blocked)
+    req = validate_request(grid, start, goal, unknown=unknown, max_expansions=max_expansions)
+    g, blocked, s, t, budget = req.grid, req.blocked, req.start, req.goal, req.budget
     started = time.perf_counter()
     passable = pad(~blocked, 0, np.uint8)
     width_p = g.width + 2

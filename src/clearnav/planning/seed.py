@@ -30,14 +30,12 @@ from clearnav.grid.clearance import ClearanceMap, clearance_map
 from clearnav.grid.occupancy import OccupancyGrid
 from clearnav.planning import _kernels
 from clearnav.planning._prepare import (
-    as_cell,
     as_grid,
-    check_budget,
-    check_endpoint,
     flat,
     make_result,
     neighbourhood,
     pad,
+    validate_request,
 )
 from clearnav.planning.result import PlanResult
 
@@ -72,9 +70,6 @@ def seed_clearance_astar(
     lam = _validate.non_negative("weight", weight)
     d_min = _validate.non_negative("min_clearance", min_clearance)
     g = as_grid(grid)
-    budget = check_budget(max_expansions)
-    s = as_cell("start", start)
-    t = as_cell("goal", goal)
     clearance_ms = 0.0
     if clearance is None:
         t0 = time.perf_counter()
@@ -85,9 +80,16 @@ def seed_clearance_astar(
             f"clearance shape {clearance.distance_cells.shape} differs from the grid's {g.shape}"
         )
     distance = clearance.distance_cells
-    blocked = g.blocked("free")
-    check_endpoint("start", s, g, blocked, distance, d_min)
-    check_endpoint("goal", t, g, blocked, distance, d_min)
+    req = validate_request(
+        g,
+        start,
+        goal,
+        unknown="free",
+        max_expansions=max_expansions,
+        clearance=distance,
+        min_clearance=d_min,
+    )
+    blocked, s, t, budget = req.blocked, req.start, req.goal, req.budget
 
     started = time.perf_counter()
     occupied = pad(blocked, 1, np.uint8)
