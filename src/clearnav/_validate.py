@@ -59,3 +59,10 @@ def choice(name: str, value: T, allowed: Collection[T]) -> T:
         options = ", ".join(repr(a) for a in allowed)
         raise ParameterError(f"{name} must be one of {options}; got {value!r}")
     return value
+
+
+def count(name: str, value: object, *, minimum: int = 1) -> int:
+    """Return ``value`` if it is an integer >= ``minimum`` (bools refused)."""
+    if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
+        raise ParameterError(f"{name} must be an integer >= {minimum}, got {value!r}")
+    return value

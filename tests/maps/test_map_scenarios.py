@@ -29,7 +29,7 @@ def _from_rects(size: int, rects: list[tuple[int, int, int, int]]) -> np.ndarray
 
 
 def test_names() -> None:
-    assert scenario_names() == ("open-world", "narrow-corridor", "dense", "u-trap")
+    assert scenario_names()[:4] == ("open-world", "narrow-corridor", "dense", "u-trap")
 
 
 @pytest.mark.parametrize(

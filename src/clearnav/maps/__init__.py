@@ -34,10 +34,18 @@ from clearnav.maps.rosmap import (
     read_rosmap_values,
     write_rosmap,
 )
-from clearnav.maps.scenarios import Scenario, get_scenario, scenario_names
+from clearnav.maps.scenarios import (
+    CLEARANCE_SCENARIOS,
+    PAPER_SCENARIOS,
+    Scenario,
+    get_scenario,
+    scenario_names,
+)
 
 __all__ = [
+    "CLEARANCE_SCENARIOS",
     "MAP_MODES",
+    "PAPER_SCENARIOS",
     "MapMode",
     "RosMapMetadata",
     "Scenario",

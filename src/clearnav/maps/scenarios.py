@@ -1,7 +1,12 @@
-"""The paper's four built-in scenarios: ``open-world``, ``narrow-corridor``, ``dense``, ``u-trap``.
+"""Built-in scenarios: the paper's four and five that really exercise clearance.
 
-Each is a grid at 0.2 m per cell with a start and a goal cell, addressable as
-``scenario:NAME`` through :func:`clearnav.maps.load_map`. Obstacles are given as
+The paper's (``open-world``, ``narrow-corridor``, ``dense``, ``u-trap``) are grids
+at 0.2 m per cell with a start and a goal cell. The clearance scenarios
+(``corridor``, ``doorway``, ``warehouse``, ``u-trap-behind``, ``shortcut``) are
+defined in metres: walled worlds at 0.05 m per cell for a robot of radius 0.2 m,
+where a planner that hugs walls and one that keeps clear really differ (the
+paper's maps hardly do, PAPER.md §3.4). All are addressable as ``scenario:NAME``
+through :func:`clearnav.maps.load_map`. Obstacles are given as
 inclusive cell rectangles ``(x0, x1, y0, y1)`` with ``x`` the column and ``y`` the
 row (``occupied[y, x]``). ``open-world`` is rasterised from eight boxes in metres
 in a 20 m x 20 m world centred on the origin, the way the paper built it.
@@ -19,6 +24,8 @@ from clearnav.errors import ParameterError
 from clearnav.grid.occupancy import OccupancyGrid
 
 __all__ = [
+    "CLEARANCE_SCENARIOS",
+    "PAPER_SCENARIOS",
     "SCENARIO_PREFIX",
     "Scenario",
     "get_scenario",
@@ -85,13 +92,15 @@ class Scenario:
     Attributes
     ----------
     name : str
-        ``open-world``, ``narrow-corridor``, ``dense`` or ``u-trap``.
+        One of :func:`scenario_names`.
     grid : OccupancyGrid
-        The map, 0.2 m per cell.
+        The map (0.2 m per cell for the paper's, 0.05 m for the clearance ones).
     start_cell, goal_cell : tuple of int
         Cells ``(x, y)``.
     description : str
         One line on what the scenario tests.
+    robot_radius_m : float or None
+        The robot the scenario is made for (None for the paper's, which used d_min 0).
     """
 
     name: str
@@ -99,6 +108,7 @@ class Scenario:
     start_cell: tuple[int, int]
     goal_cell: tuple[int, int]
     description: str
+    robot_radius_m: float | None = None
 
 
 def _fill_rects(size: int, rects: tuple[Rect, ...]) -> NDArray[np.bool_]:
@@ -151,13 +161,93 @@ def rasterise_boxes(
     return occupied
 
 
-def scenario_names() -> tuple[str, ...]:
-    """Names of the built-in scenarios, in the paper's order.
+PAPER_SCENARIOS: tuple[str, ...] = ("open-world", "narrow-corridor", "dense", "u-trap")
 
-    >>> scenario_names()
+# Clearance scenarios: (world width, height) m, wall boxes (x0, y0, x1, y1) m inside an
+# outer wall, start and goal (x, y) m, description. Resolution 0.05 m, robot 0.2 m.
+Box = tuple[float, float, float, float]
+_METRIC_RESOLUTION_M = 0.05
+_METRIC_ROBOT_RADIUS_M = 0.2
+_WALL_M = 0.1
+_METRIC_SCENARIOS: dict[
+    str, tuple[tuple[float, float], tuple[Box, ...], tuple[float, float], tuple[float, float], str]
+] = {
+    "corridor": (
+        (14.0, 6.0),
+        ((4.0, 0.0, 10.0, 2.4), (4.0, 3.6, 10.0, 6.0)),
+        (1.0, 5.2),
+        (13.0, 0.8),
+        "two rooms joined by a 6 m corridor 1.2 m wide; start and goal in opposite corners",
+    ),
+    "doorway": (
+        (10.0, 6.0),
+        ((4.9, 0.0, 5.1, 3.8), (4.9, 4.8, 5.1, 6.0)),
+        (1.0, 1.0),
+        (9.0, 1.2),
+        "two rooms behind a wall with a 1.0 m door near one end",
+    ),
+    "warehouse": (
+        (16.0, 10.0),
+        tuple(
+            (x, y0, x + 0.8, y0 + 3.2)
+            for x in (2.0, 3.8, 5.6, 7.4, 9.2, 11.0, 12.8)
+            for y0 in (1.2, 5.6)
+        ),
+        (1.0, 1.0),
+        (12.2, 8.2),
+        "rows of 0.8 m racks with 1.0 m aisles and a 1.2 m cross aisle",
+    ),
+    "u-trap-behind": (
+        (12.0, 10.0),
+        ((4.0, 2.0, 8.0, 2.4), (4.0, 7.6, 8.0, 8.0), (7.6, 2.0, 8.0, 8.0)),
+        (6.0, 5.0),
+        (10.5, 5.0),
+        "start inside a U whose closed end faces the goal: the path must leave the U and go round",
+    ),
+    "shortcut": (
+        (14.0, 10.0),
+        ((5.5, 0.0, 8.5, 4.45), (5.5, 4.95, 8.5, 6.0)),
+        (1.0, 4.7),
+        (13.0, 4.7),
+        "a 3 m thick wall with a 0.5 m slot on the straight line and a wide pass round its end",
+    ),
+}
+CLEARANCE_SCENARIOS: tuple[str, ...] = tuple(_METRIC_SCENARIOS)
+
+
+def scenario_names() -> tuple[str, ...]:
+    """Names of the built-in scenarios: the paper's four, then the clearance ones.
+
+    >>> scenario_names()[:4]
     ('open-world', 'narrow-corridor', 'dense', 'u-trap')
+    >>> scenario_names()[4:]
+    ('corridor', 'doorway', 'warehouse', 'u-trap-behind', 'shortcut')
     """
-    return ("open-world", *_RECT_SCENARIOS)
+    return PAPER_SCENARIOS + CLEARANCE_SCENARIOS
+
+
+def _metric_scenario(name: str) -> Scenario:
+    (width_m, height_m), boxes, start_m, goal_m, description = _METRIC_SCENARIOS[name]
+    res = _METRIC_RESOLUTION_M
+    w, h = round(width_m / res), round(height_m / res)
+    # A cell is occupied when its centre lies inside a box (or the outer wall).
+    xs = (np.arange(w) + 0.5) * res
+    ys = (np.arange(h) + 0.5) * res
+    occupied = np.zeros((h, w), dtype=np.bool_)
+    walls = (
+        (0.0, 0.0, width_m, _WALL_M),
+        (0.0, height_m - _WALL_M, width_m, height_m),
+        (0.0, 0.0, _WALL_M, height_m),
+        (width_m - _WALL_M, 0.0, width_m, height_m),
+    )
+    for x0, y0, x1, y1 in (*walls, *boxes):
+        cols = (xs >= x0) & (xs <= x1)
+        rows = (ys >= y0) & (ys <= y1)
+        occupied[np.ix_(rows, cols)] = True
+    grid = OccupancyGrid(occupied, resolution_m=res, name=name)
+    start = grid.world_to_cell(*start_m)
+    goal = grid.world_to_cell(*goal_m)
+    return Scenario(name, grid, start, goal, description, _METRIC_ROBOT_RADIUS_M)
 
 
 @cache
@@ -174,6 +264,8 @@ def _build(name: str) -> Scenario:
         return Scenario(
             name, grid, (5, 5), (95, 95), "eight scattered boxes in a 20 m x 20 m open world"
         )
+    if name in _METRIC_SCENARIOS:
+        return _metric_scenario(name)
     size, rects, start, goal, description = _RECT_SCENARIOS[name]
     grid = OccupancyGrid(_fill_rects(size, rects), resolution_m=RESOLUTION_M, name=name)
     return Scenario(name, grid, start, goal, description)

@@ -127,14 +127,14 @@ def plot_plan(
         ax.set_title(title or grid.name or "plan")
         ax.legend(
             loc="upper center",
-            bbox_to_anchor=(0.5, -0.09),
+            bbox_to_anchor=(0.5, -0.12),
             ncol=min(3, len(paths) + 2),
             fontsize=8,
             frameon=False,
         )
         fig.tight_layout()
         try:
-            fig.savefig(out)
+            fig.savefig(out, bbox_inches="tight")
         except OSError as exc:
             raise ClearnavError(f"cannot write plot {str(out)!r}: {exc.strerror}") from None
     finally:
