@@ -45,8 +45,8 @@ from clearnav.maps.scenarios import (
 __all__ = [
     "CLEARANCE_SCENARIOS",
     "MAP_MODES",
-    "PAPER_SCENARIOS",
     "MapMode",
+    "PAPER_SCENARIOS",
     "RosMapMetadata",
     "Scenario",
     "ScenarioEntry",
