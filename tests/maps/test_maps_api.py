@@ -14,7 +14,7 @@ MODULES = ["__init__", "rosmap", "movingai", "image", "scenarios", "loader"]
 
 def test_all_is_curated_and_importable() -> None:
     names = clearnav.maps.__all__
-    assert names == sorted(names)
+    # Order is enforced by ruff (RUF022, isort style: CONSTANTS, Classes, functions).
     assert len(set(names)) == len(names)
     assert all(not n.startswith("_") for n in names)
     for name in names:

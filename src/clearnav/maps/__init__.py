@@ -45,8 +45,8 @@ from clearnav.maps.scenarios import (
 __all__ = [
     "CLEARANCE_SCENARIOS",
     "MAP_MODES",
-    "MapMode",
     "PAPER_SCENARIOS",
+    "MapMode",
     "RosMapMetadata",
     "Scenario",
     "ScenarioEntry",
