@@ -4,5 +4,6 @@ Install the ``viz`` extra: ``pip install 'clearnav[viz]'``.
 """
 
 from clearnav.viz.figures import PATH_COLOURS, plot_plan
+from clearnav.viz.tradeoff import plot_tradeoff
 
-__all__ = ["PATH_COLOURS", "plot_plan"]
+__all__ = ["PATH_COLOURS", "plot_plan", "plot_tradeoff"]

@@ -1,0 +1,416 @@
+"""The paper's results table and the clearance-scenario table, as data.
+
+``paper_table(compat="seed")`` reproduces every number of the paper's table but
+Time (PAPER.md §2): the paper's four scenarios, A* and Clearance A* at
+λ ∈ {2, 6, 10}, Manhattan clearance, penalty in f only. Without ``compat`` the
+same scenarios run with clearnav's defaults (exact Euclidean clearance, penalty
+in the path cost) plus the λ = 8 row the paper recommends but never measured.
+``scenario_table`` adds the clearance scenarios, with d_min from their robot.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from functools import partial
+from typing import Literal
+
+from clearnav import _validate
+from clearnav.bench.timing import time_repeated
+from clearnav.errors import ParameterError
+from clearnav.grid.clearance import ClearanceMap, clearance_map, d_min_from_radius
+from clearnav.maps.scenarios import (
+    CLEARANCE_SCENARIOS,
+    PAPER_SCENARIOS,
+    Scenario,
+    get_scenario,
+    scenario_names,
+)
+from clearnav.planning import (
+    PENALTY_MODES,
+    PenaltyMode,
+    PlanResult,
+    astar,
+    clearance_astar,
+    path_metrics,
+    seed_clearance_astar,
+    seed_clearance_map,
+    warm_up,
+)
+
+__all__ = [
+    "PAPER_ORDER",
+    "PAPER_TITLES",
+    "BenchRow",
+    "BenchTable",
+    "ScenarioInfo",
+    "SweepPoint",
+    "lambda_sweep",
+    "paper_table",
+    "scenario_table",
+]
+
+# The paper's table order and titles.
+PAPER_ORDER: tuple[str, ...] = ("narrow-corridor", "dense", "u-trap", "open-world")
+PAPER_TITLES = {
+    "narrow-corridor": "Narrow Corridor",
+    "dense": "Dense Obstacles",
+    "u-trap": "U-Shape Trap",
+    "open-world": "Open World",
+}
+PAPER_SAFE_CELLS = 3.0  # the paper's Safe% threshold, cells
+SAFE_MARGIN_M = 0.1  # clearance scenarios: safe = robot radius + this margin
+SEED_WEIGHTS = (2.0, 6.0, 10.0)
+DEFAULT_WEIGHTS = (2.0, 6.0, 8.0, 10.0)
+SWEEP_WEIGHTS = tuple(float(lam) for lam in range(17))  # λ = 0 … 16
+
+Mode = Literal["seed", "clearnav"]
+
+
+@dataclass(frozen=True)
+class ScenarioInfo:
+    """A scenario's header line: size, obstacles, endpoints, the clearance rule."""
+
+    name: str
+    title: str
+    width: int
+    height: int
+    resolution_m: float
+    obstacle_cells: int
+    obstacle_pct: float
+    start: tuple[int, int]
+    goal: tuple[int, int]
+    robot_radius_m: float | None
+    d_min: float
+    safe_clearance: float
+    clearance_ms: float
+
+
+@dataclass(frozen=True)
+class BenchRow:
+    """One planner run of the table; clearances in cells (``*_m`` in metres)."""
+
+    scenario: str
+    planner: str
+    weight: float | None
+    penalty: str | None
+    status: str
+    length: float
+    length_m: float
+    cost: float
+    min_clearance: float
+    mean_clearance: float
+    min_clearance_m: float
+    mean_clearance_m: float
+    safe_pct: float
+    time_ms: float
+    d_length: float
+    d_min_clearance: float
+    expansions: int
+
+    def as_dict(self) -> dict[str, object]:
+        """The JSON record; key names are a contract (``lambda``, ``safe_pct``...)."""
+        return {
+            "scenario": self.scenario,
+            "planner": self.planner,
+            "lambda": self.weight,
+            "penalty": self.penalty,
+            "status": self.status,
+            "length": self.length,
+            "length_m": self.length_m,
+            "cost": self.cost,
+            "min_clearance": self.min_clearance,
+            "mean_clearance": self.mean_clearance,
+            "min_clearance_m": self.min_clearance_m,
+            "mean_clearance_m": self.mean_clearance_m,
+            "safe_pct": self.safe_pct,
+            "time_ms": self.time_ms,
+            "d_length": self.d_length,
+            "d_min_clearance": self.d_min_clearance,
+            "expansions": self.expansions,
+        }
+
+
+@dataclass(frozen=True)
+class BenchTable:
+    """A whole table: the scenarios, their rows and how it was measured."""
+
+    mode: Mode
+    clearance_metric: str
+    scenarios: tuple[ScenarioInfo, ...]
+    rows: tuple[BenchRow, ...]
+    repeats: int
+    compile_s: float
+
+    def rows_of(self, scenario: str) -> tuple[BenchRow, ...]:
+        return tuple(r for r in self.rows if r.scenario == scenario)
+
+
+@dataclass(frozen=True)
+class SweepPoint:
+    """One λ of a trade-off sweep, metres."""
+
+    scenario: str
+    penalty: str
+    weight: float
+    found: bool
+    length_m: float
+    min_clearance_m: float
+    mean_clearance_m: float
+
+
+def _info(s: Scenario, title: str, d_min: float, safe: float, clearance_ms: float) -> ScenarioInfo:
+    g = s.grid
+    cells = int(g.occupied.sum())
+    return ScenarioInfo(
+        name=s.name,
+        title=title,
+        width=g.width,
+        height=g.height,
+        resolution_m=g.resolution_m,
+        obstacle_cells=cells,
+        obstacle_pct=100.0 * cells / (g.width * g.height),
+        start=s.start_cell,
+        goal=s.goal_cell,
+        robot_radius_m=s.robot_radius_m,
+        d_min=d_min,
+        safe_clearance=safe,
+        clearance_ms=clearance_ms,
+    )
+
+
+def _row(
+    s: Scenario,
+    result: PlanResult,
+    cmap: ClearanceMap,
+    *,
+    planner: str,
+    weight: float | None,
+    penalty: str | None,
+    time_ms: float,
+    safe: float,
+    base: BenchRow | None,
+) -> BenchRow:
+    m = path_metrics(result.path_cells, cmap, safe_clearance=safe)
+    res = s.grid.resolution_m
+    found = result.found
+    d_len = result.length_cells - base.length if base and found else 0.0
+    d_clr = m.min_clearance - base.min_clearance if base and found else 0.0
+    return BenchRow(
+        scenario=s.name,
+        planner=planner,
+        weight=weight,
+        penalty=penalty,
+        status=result.status.value,
+        length=result.length_cells,
+        length_m=result.length_m,
+        cost=result.cost,
+        min_clearance=m.min_clearance,
+        mean_clearance=m.mean_clearance,
+        min_clearance_m=m.min_clearance * res,
+        mean_clearance_m=m.mean_clearance * res,
+        safe_pct=100.0 * m.safe_fraction if found else math.nan,
+        time_ms=time_ms,
+        d_length=d_len,
+        d_min_clearance=d_clr,
+        expansions=result.expansions,
+    )
+
+
+def _weights(name: str, weights: Sequence[float]) -> tuple[float, ...]:
+    out = tuple(_validate.non_negative(name, w) for w in weights)
+    if not out:
+        raise ParameterError(f"{name} must list at least one λ")
+    return out
+
+
+def _check_names(names: Sequence[str]) -> tuple[str, ...]:
+    valid = scenario_names()
+    out = tuple(n.removeprefix("scenario:") for n in names)
+    for n in out:
+        if n not in valid:
+            raise ParameterError(f"unknown scenario {n!r}; valid names are {', '.join(valid)}")
+    return out
+
+
+def paper_table(
+    *,
+    compat: Literal["seed"] | None = None,
+    weights: Sequence[float] | None = None,
+    repeats: int = 21,
+) -> BenchTable:
+    """The paper's four scenarios, A* and Clearance A* at each λ.
+
+    ``compat="seed"``: the paper's semantics bit for bit (its table, exactly).
+    Otherwise clearnav's defaults: exact Euclidean clearance, penalty in the path
+    cost, A* with the octile heuristic. Times are the median of ``repeats`` warm
+    runs of the search alone (the clearance map is timed once, separately).
+    """
+    n = _validate.count("repeats", repeats)
+    seed = compat == "seed"
+    if compat not in (None, "seed"):
+        raise ParameterError(f"compat must be 'seed' or None, got {compat!r}")
+    lams = _weights(
+        "weights", weights if weights is not None else (SEED_WEIGHTS if seed else DEFAULT_WEIGHTS)
+    )
+    compile_s = warm_up()
+    infos: list[ScenarioInfo] = []
+    rows: list[BenchRow] = []
+    for name in PAPER_ORDER:
+        s = get_scenario(name)
+        g, start, goal = s.grid, s.start_cell, s.goal_cell
+        t0 = time.perf_counter()
+        cmap = seed_clearance_map(g) if seed else clearance_map(g)
+        clearance_ms = (time.perf_counter() - t0) * 1e3
+        infos.append(_info(s, PAPER_TITLES[name], 0.0, PAPER_SAFE_CELLS, clearance_ms))
+        base: BenchRow | None = None
+        for lam in (0.0, *lams):
+            query: Callable[[], PlanResult]
+            if seed:
+                query = partial(seed_clearance_astar, g, start, goal, weight=lam, clearance=cmap)
+            elif lam == 0.0:
+                query = partial(astar, g, start, goal)
+            else:
+                query = partial(clearance_astar, g, start, goal, weight=lam, clearance=cmap)
+            result, timing = time_repeated(query, repeats=n)
+            row = _row(
+                s,
+                result,
+                cmap,
+                planner="astar" if lam == 0.0 else "clearance-astar",
+                weight=None if lam == 0.0 else lam,
+                penalty=None if lam == 0.0 else ("priority" if seed else "path"),
+                time_ms=timing.median_ms,
+                safe=PAPER_SAFE_CELLS,
+                base=base,
+            )
+            base = base or row
+            rows.append(row)
+    return BenchTable(
+        mode="seed" if seed else "clearnav",
+        clearance_metric=cmap.metric,
+        scenarios=tuple(infos),
+        rows=tuple(rows),
+        repeats=n,
+        compile_s=compile_s,
+    )
+
+
+def scenario_table(
+    names: Sequence[str] | None = None,
+    *,
+    weights: Sequence[float] = (2.0, 8.0),
+    penalties: Sequence[PenaltyMode] = PENALTY_MODES,
+    repeats: int = 5,
+) -> BenchTable:
+    """The paper's four and the clearance scenarios, with clearnav's planners.
+
+    Rows per scenario: A* (with the scenario's d_min, so every planner plays by
+    the same rule), then Clearance A* for each penalty mode and λ. The clearance
+    scenarios take d_min from their robot radius (0.2 m) and count a path cell
+    safe at ≥ radius + 0.1 m; the paper's use d_min 0 and its 3-cell Safe%.
+    """
+    n = _validate.count("repeats", repeats)
+    chosen = _check_names(names) if names is not None else PAPER_SCENARIOS + CLEARANCE_SCENARIOS
+    lams = _weights("weights", weights)
+    modes: tuple[PenaltyMode, ...] = tuple(
+        _validate.choice("penalty", p, PENALTY_MODES) for p in penalties
+    )
+    compile_s = warm_up()
+    infos: list[ScenarioInfo] = []
+    rows: list[BenchRow] = []
+    for name in chosen:
+        s = get_scenario(name)
+        g, start, goal = s.grid, s.start_cell, s.goal_cell
+        t0 = time.perf_counter()
+        cmap = clearance_map(g)
+        clearance_ms = (time.perf_counter() - t0) * 1e3
+        if s.robot_radius_m is None:
+            d_min, safe = 0.0, PAPER_SAFE_CELLS
+        else:
+            d_min = d_min_from_radius(s.robot_radius_m, g.resolution_m)
+            safe = d_min_from_radius(s.robot_radius_m + SAFE_MARGIN_M, g.resolution_m)
+        infos.append(_info(s, PAPER_TITLES.get(name, name), d_min, safe, clearance_ms))
+        base: BenchRow | None = None
+        runs: list[tuple[float, PenaltyMode | None]] = [(0.0, None)]
+        runs += [(lam, mode) for mode in modes for lam in lams]
+        for lam, mode in runs:
+            query: Callable[[], PlanResult] = partial(
+                clearance_astar,
+                g,
+                start,
+                goal,
+                weight=lam,
+                min_clearance=d_min,
+                penalty=mode or "path",
+                clearance=cmap,
+            )
+            result, timing = time_repeated(query, repeats=n)
+            row = _row(
+                s,
+                result,
+                cmap,
+                planner="astar" if mode is None else "clearance-astar",
+                weight=None if mode is None else lam,
+                penalty=mode,
+                time_ms=timing.median_ms,
+                safe=safe,
+                base=base,
+            )
+            base = base or row
+            rows.append(row)
+    return BenchTable(
+        mode="clearnav",
+        clearance_metric="euclidean",
+        scenarios=tuple(infos),
+        rows=tuple(rows),
+        repeats=n,
+        compile_s=compile_s,
+    )
+
+
+def lambda_sweep(
+    name: str,
+    *,
+    weights: Sequence[float] = SWEEP_WEIGHTS,
+    penalties: Sequence[PenaltyMode] = PENALTY_MODES,
+) -> tuple[SweepPoint, ...]:
+    """Length and clearance of Clearance A*'s path as λ sweeps, for each penalty mode.
+
+    Uses the scenario's d_min (0 for the paper's scenarios) and exact Euclidean
+    clearance; metres throughout.
+    """
+    (key,) = _check_names([name])
+    s = get_scenario(key)
+    g = s.grid
+    cmap = clearance_map(g)
+    d_min = 0.0 if s.robot_radius_m is None else d_min_from_radius(s.robot_radius_m, g.resolution_m)
+    res = g.resolution_m
+    out = []
+    for mode in penalties:
+        _validate.choice("penalty", mode, ("path", "priority"))
+        for lam in _weights("weights", weights):
+            r = clearance_astar(
+                g,
+                s.start_cell,
+                s.goal_cell,
+                weight=lam,
+                min_clearance=d_min,
+                penalty=mode,
+                clearance=cmap,
+            )
+            m = path_metrics(r.path_cells, cmap)
+            out.append(
+                SweepPoint(
+                    scenario=key,
+                    penalty=mode,
+                    weight=lam,
+                    found=r.found,
+                    length_m=r.length_m,
+                    min_clearance_m=m.min_clearance * res,
+                    mean_clearance_m=m.mean_clearance * res,
+                )
+            )
+    return tuple(out)

@@ -1,0 +1,261 @@
+"""``clearnav bench paper`` and ``clearnav bench scenarios``: the tables, as text, JSON or CSV.
+
+The JSON is a list of rows whose keys are a contract: ``scenario``, ``planner``,
+``lambda``, ``length``, ``min_clearance``, ``mean_clearance``, ``safe_pct``,
+``time_ms``, ``d_length``, ``d_min_clearance``, ``expansions`` (and more).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import io
+import math
+import os
+from pathlib import Path
+from typing import Any
+
+from clearnav.bench.tables import BenchRow, BenchTable, paper_table, scenario_table
+from clearnav.cli._common import EXIT_OK, UsageError, json_safe, print_json
+
+CSV_FIELDS = (
+    "scenario",
+    "planner",
+    "lambda",
+    "penalty",
+    "status",
+    "length",
+    "length_m",
+    "cost",
+    "min_clearance",
+    "mean_clearance",
+    "min_clearance_m",
+    "mean_clearance_m",
+    "safe_pct",
+    "time_ms",
+    "d_length",
+    "d_min_clearance",
+    "expansions",
+)
+
+
+def register(sub: Any) -> None:
+    p = sub.add_parser(
+        "paper",
+        help="the paper's results table (--compat seed) or clearnav's on the same maps",
+        description="The paper's four scenarios, A* and Clearance A*: with --compat seed the "
+        "paper's semantics and its exact table; without, clearnav's defaults plus λ=8.",
+    )
+    p.add_argument("--compat", choices=("seed",), default=None)
+    p.add_argument("--lambdas", type=_floats, default=None, metavar="L,L,...")
+    _add_output_flags(p, repeats=21)
+    p.set_defaults(run=run_paper)
+
+    s = sub.add_parser(
+        "scenarios",
+        help="A* vs Clearance A* on the paper's and the clearance scenarios",
+        description="The paper's four scenarios beside five that exercise clearance (d_min "
+        "from a 0.2 m robot), A* against Clearance A* with both penalty modes.",
+    )
+    s.add_argument("--scenarios", type=_names, default=None, metavar="NAME,NAME,...")
+    s.add_argument("--lambdas", type=_floats, default=[2.0, 8.0], metavar="L,L,...")
+    s.add_argument("--penalties", type=_names, default=["path", "priority"], metavar="MODE,...")
+    _add_output_flags(s, repeats=5)
+    s.set_defaults(run=run_scenarios)
+
+
+def _add_output_flags(p: argparse.ArgumentParser, *, repeats: int) -> None:
+    group = p.add_mutually_exclusive_group()
+    group.add_argument("--json", action="store_true", help="print the rows as a JSON list")
+    group.add_argument("--csv", action="store_true", help="print the rows as CSV")
+    p.add_argument("--repeats", type=int, default=repeats, help="timed runs per row")
+    p.add_argument("--plot", type=Path, default=None, metavar="DIR", help="write figures here")
+
+
+def _floats(text: str) -> list[float]:
+    try:
+        return [float(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected numbers separated by commas, got {text!r}"
+        ) from None
+
+
+def _names(text: str) -> list[str]:
+    return [v.strip() for v in text.split(",") if v.strip()]
+
+
+def plot_dir(path: Path | None) -> Path | None:
+    """Create (if needed) and check the ``--plot`` folder; UsageError if unusable."""
+    if path is None:
+        return None
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UsageError(f"cannot create plot folder {str(path)!r}: {exc.strerror}") from None
+    if not os.access(path, os.W_OK):
+        raise UsageError(f"plot folder {str(path)!r} is not writable")
+    return path
+
+
+def _fmt(value: float, spec: str, signed: bool = False) -> str:
+    if not math.isfinite(value):
+        return "—"
+    return format(value, ("+" if signed else "") + spec)
+
+
+def _label(row: BenchRow) -> str:
+    if row.planner == "astar":
+        return "A*"
+    suffix = "" if row.penalty in (None, "path") else f" ({row.penalty})"
+    return f"Clearance A* λ={row.weight:g}{suffix}"
+
+
+def table_text(table: BenchTable, heading: str) -> str:
+    """The paper's layout: a header per scenario, then one line per algorithm."""
+    lines = [heading]
+    lines.append(
+        f"Time: median of {table.repeats} warm runs of the search alone; the distance map is "
+        f"timed once, apart; kernels compiled or loaded from cache in {table.compile_s:.2f} s."
+    )
+    metric_m = table.mode != "seed"
+    for info in table.scenarios:
+        radius = (
+            ""
+            if info.robot_radius_m is None
+            else f", robot radius {info.robot_radius_m:g} m (d_min {info.d_min:g} cells)"
+        )
+        lines += [
+            "",
+            f"{info.title} — {info.width}x{info.height} grid at {info.resolution_m:g} m/cell, "
+            f"{info.obstacle_cells} obstacle cells ({info.obstacle_pct:.1f}%), start "
+            f"{info.start} -> goal {info.goal}{radius}",
+            f"  {table.clearance_metric} distance map {info.clearance_ms:.3f} ms; Safe% = path "
+            f"cells with clearance >= {info.safe_clearance:g} cells",
+            f"  {'Algorithm':<30}{'Length':>8}{'MinClr':>8}{'AvgClr':>8}{'Safe%':>7}"
+            f"{'Time(ms)':>10}{'dLen':>8}{'dMinClr':>9}{'Expansions':>12}"
+            + (f"{'Len m':>8}{'Min m':>7}{'Avg m':>7}" if metric_m else ""),
+        ]
+        for r in table.rows_of(info.name):
+            line = (
+                f"  {_label(r):<30}{_fmt(r.length, '.2f'):>8}{_fmt(r.min_clearance, '.2f'):>8}"
+                f"{_fmt(r.mean_clearance, '.2f'):>8}{_fmt(r.safe_pct, '.1f'):>7}"
+                f"{_fmt(r.time_ms, '.3f'):>10}{_fmt(r.d_length, '.2f', True):>8}"
+                f"{_fmt(r.d_min_clearance, '.2f', True):>9}{r.expansions:>12d}"
+            )
+            if metric_m:
+                line += (
+                    f"{_fmt(r.length_m, '.2f'):>8}{_fmt(r.min_clearance_m, '.2f'):>7}"
+                    f"{_fmt(r.mean_clearance_m, '.2f'):>7}"
+                )
+            if r.status != "found":
+                line += f"  [{r.status}]"
+            lines.append(line)
+    return "\n".join(lines)
+
+
+def table_csv(table: BenchTable) -> str:
+    out = io.StringIO()
+    writer = csv.DictWriter(out, fieldnames=CSV_FIELDS, lineterminator="\n")
+    writer.writeheader()
+    for r in table.rows:
+        record = json_safe(r.as_dict())
+        writer.writerow({k: "" if record[k] is None else record[k] for k in CSV_FIELDS})
+    return out.getvalue().rstrip("\n")
+
+
+def emit(table: BenchTable, args: argparse.Namespace, heading: str) -> None:
+    if args.json:
+        print_json([r.as_dict() for r in table.rows])
+    elif args.csv:
+        print(table_csv(table))
+    else:
+        print(table_text(table, heading))
+
+
+def write_figures(table: BenchTable, folder: Path, prefix: str) -> list[Path]:
+    """Per scenario: map + clearance + every row's path, and the λ trade-off sweep."""
+    from clearnav.bench.tables import lambda_sweep
+    from clearnav.grid.clearance import clearance_map
+    from clearnav.maps import get_scenario
+    from clearnav.planning import astar, clearance_astar, seed_clearance_astar, seed_clearance_map
+    from clearnav.viz import plot_plan, plot_tradeoff
+
+    written = []
+    for info in table.scenarios:
+        s = get_scenario(info.name)
+        seed = table.mode == "seed"
+        cmap = seed_clearance_map(s.grid) if seed else clearance_map(s.grid)
+        paths = {}
+        for r in table.rows_of(info.name):
+            if seed:
+                result = seed_clearance_astar(
+                    s.grid, s.start_cell, s.goal_cell, weight=r.weight or 0.0, clearance=cmap
+                )
+            elif r.planner == "astar" and info.d_min == 0.0:
+                result = astar(s.grid, s.start_cell, s.goal_cell)
+            else:
+                result = clearance_astar(
+                    s.grid,
+                    s.start_cell,
+                    s.goal_cell,
+                    weight=r.weight or 0.0,
+                    min_clearance=info.d_min,
+                    penalty=r.penalty or "path",  # type: ignore[arg-type]
+                    clearance=cmap,
+                )
+            paths[_label(r)] = result
+        written.append(
+            plot_plan(
+                s.grid,
+                cmap,
+                paths,
+                folder / f"{prefix}_{info.name}.png",
+                title=f"{info.title}: paths by planner and λ"
+                + (" (paper's semantics)" if seed else ""),
+                start_cell=s.start_cell,
+                goal_cell=s.goal_cell,
+            )
+        )
+        written.append(
+            plot_tradeoff(
+                lambda_sweep(info.name),
+                folder / f"tradeoff_{info.name}.png",
+                title=f"{info.title}: length vs clearance as λ sweeps 0…16",
+            )
+        )
+    return written
+
+
+def run_paper(args: argparse.Namespace) -> int:
+    folder = plot_dir(args.plot)
+    table = paper_table(compat=args.compat, weights=args.lambdas, repeats=args.repeats)
+    if args.compat == "seed":
+        heading = (
+            "Clearance A* — the paper's table reproduced (--compat seed): 4-connected BFS "
+            "(Manhattan) clearance, penalty λ/(d+1) in f only, d_min 0, unknown = free"
+        )
+    else:
+        heading = (
+            "Clearance A* — clearnav's defaults on the paper's maps: exact Euclidean clearance, "
+            "penalty in the path cost (step × (1 + λ/(d+1))), d_min 0, octile A*"
+        )
+    emit(table, args, heading)
+    if folder is not None:
+        write_figures(table, folder, "paper")
+    return EXIT_OK
+
+
+def run_scenarios(args: argparse.Namespace) -> int:
+    folder = plot_dir(args.plot)
+    table = scenario_table(
+        args.scenarios, weights=args.lambdas, penalties=args.penalties, repeats=args.repeats
+    )
+    heading = (
+        "A* vs Clearance A* on the paper's scenarios and on five that exercise clearance "
+        "(exact Euclidean clearance; every planner keeps the same d_min)"
+    )
+    emit(table, args, heading)
+    if folder is not None:
+        write_figures(table, folder, "scenario")
+    return EXIT_OK

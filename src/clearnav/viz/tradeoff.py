@@ -1,0 +1,67 @@
+"""Trade-off figure: path length against minimum and mean clearance as λ sweeps."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Sequence
+from pathlib import Path
+
+from clearnav.bench.tables import SweepPoint
+from clearnav.errors import ParameterError
+from clearnav.viz import figures as _figures  # selects the Agg backend, or says which extra
+
+plt = _figures.plt
+
+__all__ = ["plot_tradeoff"]
+
+_STYLE = {
+    "path": ("#0072b2", "o", "penalty in the path cost"),
+    "priority": ("#d55e00", "s", "penalty in f only (paper)"),
+}
+
+
+def plot_tradeoff(
+    points: Sequence[SweepPoint], out_path: str | os.PathLike[str], *, title: str = ""
+) -> Path:
+    """Two panels (min and mean clearance, m) against path length (m), one curve per mode.
+
+    Each marker is one λ, labelled at the ends of the curve. The output folder must exist.
+    """
+    out = Path(out_path)
+    if not out.parent.is_dir():
+        raise ParameterError(f"plot folder {str(out.parent)!r} does not exist")
+    fig, axes = plt.subplots(1, 2, figsize=(10.0, 4.2), dpi=130, sharex=True)
+    try:
+        for ax, attr, ylabel in (
+            (axes[0], "min_clearance_m", "minimum clearance on the path (m)"),
+            (axes[1], "mean_clearance_m", "mean clearance on the path (m)"),
+        ):
+            for mode, (colour, marker, label) in _STYLE.items():
+                pts = [p for p in points if p.penalty == mode and p.found]
+                if not pts:
+                    continue
+                xs = [p.length_m for p in pts]
+                ys = [getattr(p, attr) for p in pts]
+                ax.plot(
+                    xs, ys, color=colour, marker=marker, markersize=4, linewidth=1.2, label=label
+                )
+                for p, x, y in zip(pts, xs, ys, strict=True):
+                    if p.weight in (pts[0].weight, 8.0, pts[-1].weight):
+                        ax.annotate(
+                            f"λ={p.weight:g}",
+                            (x, y),
+                            textcoords="offset points",
+                            xytext=(4, 4),
+                            fontsize=7,
+                            color=colour,
+                        )
+            ax.set_xlabel("path length (m)")
+            ax.set_ylabel(ylabel)
+            ax.grid(True, alpha=0.3)
+        axes[0].legend(fontsize=8, loc="best")
+        fig.suptitle(title or "length vs clearance as λ sweeps")
+        fig.tight_layout()
+        fig.savefig(out)
+    finally:
+        plt.close(fig)
+    return out
