@@ -242,7 +242,7 @@ def run_paper(args: argparse.Namespace) -> int:
         )
     emit(table, args, heading)
     if folder is not None:
-        write_figures(table, folder, "paper")
+        write_figures(table, folder, "paper-seed" if args.compat == "seed" else "paper")
     return EXIT_OK
 
 

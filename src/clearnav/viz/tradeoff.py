@@ -45,16 +45,25 @@ def plot_tradeoff(
                 ax.plot(
                     xs, ys, color=colour, marker=marker, markersize=4, linewidth=1.2, label=label
                 )
+                # One label per distinct point: "λ=a…b" when several λ give the same path.
+                groups: list[tuple[float, float, float, float]] = []
                 for p, x, y in zip(pts, xs, ys, strict=True):
-                    if p.weight in (pts[0].weight, 8.0, pts[-1].weight):
-                        ax.annotate(
-                            f"λ={p.weight:g}",
-                            (x, y),
-                            textcoords="offset points",
-                            xytext=(4, 4),
-                            fontsize=7,
-                            color=colour,
-                        )
+                    if groups and abs(groups[-1][2] - x) < 1e-9 and abs(groups[-1][3] - y) < 1e-9:
+                        groups[-1] = (groups[-1][0], p.weight, x, y)
+                    else:
+                        groups.append((p.weight, p.weight, x, y))
+                for k, (lo, hi, x, y) in enumerate(groups):
+                    if 0 < k < len(groups) - 1 and not lo <= 8.0 <= hi:
+                        continue  # label the ends and the paper's λ = 8
+                    text = f"λ={lo:g}" if lo == hi else f"λ={lo:g}…{hi:g}"
+                    ax.annotate(
+                        text,
+                        (x, y),
+                        textcoords="offset points",
+                        xytext=(5, -10 if mode == "priority" else 5),
+                        fontsize=7,
+                        color=colour,
+                    )
             ax.set_xlabel("path length (m)")
             ax.set_ylabel(ylabel)
             ax.grid(True, alpha=0.3)

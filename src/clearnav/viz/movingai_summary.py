@@ -1,0 +1,135 @@
+"""The MovingAI benchmark at a glance: search time and expansion rate per map, time vs length."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+
+from clearnav.bench.movingai import MovingAIReport
+from clearnav.errors import ClearnavError, ParameterError
+
+try:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+except ImportError as exc:  # pragma: no cover - exercised only without the extra
+    raise ImportError(
+        "clearnav.viz needs matplotlib: install the extra with pip install 'clearnav[viz]'"
+    ) from exc
+
+__all__ = ["plot_movingai_summary"]
+
+# Okabe–Ito (colour-blind safe) for the two time bars.
+_MEDIAN_COLOUR = "#0072b2"
+_P95_COLOUR = "#e69f00"
+_RATE_COLOUR = "#009e73"
+_MARKERS = ("o", "s", "^", "D", "v", "P", "X", "<", ">", "h")
+
+
+def plot_movingai_summary(
+    report: MovingAIReport, out_path: str | os.PathLike[str], *, dpi: int = 150
+) -> Path:
+    """Write a PNG summarising a MovingAI run, one entry per ``.scen`` file.
+
+    Three panels: median and 95th-percentile search time per file (ms, log
+    scale), expansions per second per file (millions), and every row's optimal
+    length (cells) against its search time (ms), log-log, one colour and marker
+    per file. Returns the path written; the folder must exist.
+
+    Raises
+    ------
+    ParameterError
+        The report is empty or the folder does not exist.
+    ClearnavError
+        The file cannot be written.
+    """
+    out = Path(out_path)
+    if not out.parent.is_dir():
+        raise ParameterError(f"plot folder {str(out.parent)!r} does not exist")
+    if not report.maps:
+        raise ParameterError("the MovingAI report has no maps to plot")
+    maps = report.maps
+    labels = [m.label for m in maps]
+    y = np.arange(len(maps))
+    cmap = plt.get_cmap("tab10" if len(maps) <= 10 else "tab20")
+    height = max(4.0, 0.42 * len(maps) + 1.8)
+    fig = plt.figure(figsize=(15.0, height), dpi=dpi)
+    try:
+        grid = fig.add_gridspec(1, 3, width_ratios=(1.25, 1.0, 1.5), wspace=0.08)
+        ax_t = fig.add_subplot(grid[0])
+        ax_r = fig.add_subplot(grid[1], sharey=ax_t)
+        ax_s = fig.add_subplot(grid[2])
+
+        bar = 0.38
+        median = np.array([m.median_time_ms for m in maps])
+        p95 = np.array([m.p95_time_ms for m in maps])
+        ax_t.barh(y - bar / 2, median, height=bar, color=_MEDIAN_COLOUR, label="median")
+        ax_t.barh(y + bar / 2, p95, height=bar, color=_P95_COLOUR, label="95th percentile")
+        ax_t.set_xscale("log")
+        ax_t.set_yticks(y, labels)
+        ax_t.invert_yaxis()
+        ax_t.set_xlabel("search time per row (ms, log scale)")
+        ax_t.set_title("A* search time")
+        ax_t.legend(loc="lower right", fontsize=8)
+        ax_t.grid(axis="x", which="both", alpha=0.3)
+
+        rate = np.array([m.expansions_per_s for m in maps]) / 1e6
+        ax_r.barh(y, rate, height=0.6, color=_RATE_COLOUR, label="expansions / total search time")
+        for yi, value in zip(y, rate, strict=True):
+            ax_r.annotate(
+                f"{value:.2f}",
+                (value, yi),
+                xytext=(3, 0),
+                textcoords="offset points",
+                va="center",
+                fontsize=7,
+            )
+        ax_r.tick_params(axis="y", labelleft=False)
+        ax_r.set_xlabel("expansions per second (millions)")
+        ax_r.set_title("expansion rate")
+        ax_r.set_xlim(0, max(float(np.nanmax(rate)) * 1.2, 1e-3) if np.isfinite(rate).any() else 1)
+        ax_r.legend(loc="lower right", fontsize=8)
+        ax_r.grid(axis="x", alpha=0.3)
+
+        for k, m in enumerate(maps):
+            rows = [r for r in report.rows if str(r.scen) == m.scen]
+            ax_s.scatter(
+                [max(r.optimal, 1e-1) for r in rows],
+                [r.time_ms for r in rows],
+                s=8,
+                alpha=0.55,
+                color=cmap(k % cmap.N),
+                marker=_MARKERS[k % len(_MARKERS)],
+                linewidths=0,
+                label=m.label,
+            )
+        ax_s.set_xscale("log")
+        ax_s.set_yscale("log")
+        ax_s.set_xlabel("optimal path length (cells, log scale)")
+        ax_s.set_ylabel("search time (ms, log scale)")
+        ax_s.set_title("time vs path length, every row")
+        ax_s.grid(which="both", alpha=0.3)
+        legend = ax_s.legend(
+            loc="center left", bbox_to_anchor=(1.02, 0.5), fontsize=8, markerscale=2.0
+        )
+        for handle in legend.legend_handles:
+            if handle is not None:
+                handle.set_alpha(1.0)
+
+        n = len(report.rows)
+        matched = n - len(report.mismatches)
+        fig.suptitle(
+            f"MovingAI benchmark: {n} rows in {len(maps)} scenario files, {matched} matched "
+            f"the optimal length (A*, 8-connected, no corner cutting)",
+            fontsize=11,
+        )
+        try:
+            fig.savefig(out, bbox_inches="tight")
+        except OSError as exc:
+            raise ClearnavError(f"cannot write plot {str(out)!r}: {exc.strerror}") from None
+    finally:
+        plt.close(fig)
+    return out
