@@ -11,7 +11,7 @@ OUT ?= out/demo
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/pip install --quiet --upgrade pip
-	$(BIN)/pip install --quiet -e '.[viz,test,bench]'
+	$(BIN)/pip install --quiet -e '.[viz,ros,video,test,bench]'
 	rm -f $(VENV)/.installed-*
 	touch $(STAMP)
 
