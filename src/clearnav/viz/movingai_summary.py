@@ -58,10 +58,12 @@ def plot_movingai_summary(
     height = max(4.0, 0.42 * len(maps) + 1.8)
     fig = plt.figure(figsize=(15.0, height), dpi=dpi)
     try:
-        grid = fig.add_gridspec(1, 3, width_ratios=(1.25, 1.0, 1.5), wspace=0.08)
-        ax_t = fig.add_subplot(grid[0])
-        ax_r = fig.add_subplot(grid[1], sharey=ax_t)
-        ax_s = fig.add_subplot(grid[2])
+        # The two bar panels share the map labels; the scatter needs room for its y label.
+        outer = fig.add_gridspec(1, 2, width_ratios=(2.3, 1.5), wspace=0.18)
+        bars = outer[0].subgridspec(1, 2, width_ratios=(1.25, 1.0), wspace=0.06)
+        ax_t = fig.add_subplot(bars[0])
+        ax_r = fig.add_subplot(bars[1], sharey=ax_t)
+        ax_s = fig.add_subplot(outer[1])
 
         bar = 0.38
         median = np.array([m.median_time_ms for m in maps])
@@ -77,7 +79,7 @@ def plot_movingai_summary(
         ax_t.grid(axis="x", which="both", alpha=0.3)
 
         rate = np.array([m.expansions_per_s for m in maps]) / 1e6
-        ax_r.barh(y, rate, height=0.6, color=_RATE_COLOUR, label="expansions / total search time")
+        ax_r.barh(y, rate, height=0.6, color=_RATE_COLOUR)
         for yi, value in zip(y, rate, strict=True):
             ax_r.annotate(
                 f"{value:.2f}",
@@ -88,10 +90,10 @@ def plot_movingai_summary(
                 fontsize=7,
             )
         ax_r.tick_params(axis="y", labelleft=False)
-        ax_r.set_xlabel("expansions per second (millions)")
-        ax_r.set_title("expansion rate")
-        ax_r.set_xlim(0, max(float(np.nanmax(rate)) * 1.2, 1e-3) if np.isfinite(rate).any() else 1)
-        ax_r.legend(loc="lower right", fontsize=8)
+        ax_r.set_xlabel("million expansions per second of search")
+        ax_r.set_title("expansion rate (all rows)")
+        top = float(np.nanmax(rate)) if np.isfinite(rate).any() else 1.0
+        ax_r.set_xlim(0, max(top * 1.25, 1e-3))
         ax_r.grid(axis="x", alpha=0.3)
 
         for k, m in enumerate(maps):

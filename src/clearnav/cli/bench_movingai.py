@@ -1,0 +1,156 @@
+"""``clearnav bench movingai``: A* on MovingAI ``.scen`` suites, checked against the optimal lengths.
+
+Exit codes: 0 every row matched, 1 some row did not (each named on stderr), 2 bad
+input (missing path, folder without ``.scen``, empty ``.scen``, missing ``.map``,
+unusable ``--plot`` folder). The JSON keys are a contract that scripts depend on.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+from typing import Any, TextIO
+
+from clearnav.bench.movingai import MovingAIReport, run_movingai
+from clearnav.cli._common import EXIT_NO_PATH, EXIT_OK, UsageError, print_json
+
+EXIT_MISMATCH = EXIT_NO_PATH  # exit 1: the run worked, some row disagrees
+
+PLOT_NAME = "movingai_summary.png"
+
+
+class Progress:
+    """A ``done/total`` counter on one stderr line, redrawn with ``\\r``; silent unless a TTY.
+
+    Parameters
+    ----------
+    label : str
+        Shown before the counter.
+    stream : text stream, optional
+        Defaults to ``sys.stderr`` at construction.
+    min_interval_s : float
+        Least time between two redraws, seconds (the last one is always drawn).
+    """
+
+    def __init__(self, label: str, stream: TextIO | None = None, min_interval_s: float = 0.1):
+        self.label = label
+        self.stream = sys.stderr if stream is None else stream
+        self.enabled = bool(getattr(self.stream, "isatty", lambda: False)())
+        self.min_interval_s = min_interval_s
+        self._last = 0.0
+        self._drawn = False
+
+    def __call__(self, done: int, total: int) -> None:
+        if not self.enabled:
+            return
+        now = time.monotonic()
+        if done < total and now - self._last < self.min_interval_s:
+            return
+        self._last = now
+        self._drawn = True
+        self.stream.write(f"\r{self.label} {done}/{total}")
+        self.stream.flush()
+
+    def close(self) -> None:
+        """End the counter line (only if one was drawn)."""
+        if self._drawn:
+            self.stream.write("\n")
+            self.stream.flush()
+            self._drawn = False
+
+
+def register(sub: Any) -> None:
+    p = sub.add_parser(
+        "movingai",
+        help="A* on MovingAI .scen files, checked against their optimal lengths",
+        description="Solve every row of MovingAI .scen files with A* (8-connected, no corner "
+        "cutting, octile: the MovingAI convention) and compare each length with the row's "
+        "optimal length. Exit 1 when a row does not match.",
+    )
+    p.add_argument(
+        "paths",
+        nargs="+",
+        metavar="PATH",
+        help=".scen file, or folder searched recursively for *.scen; the map is the .map "
+        "named in the rows, next to the .scen",
+    )
+    p.add_argument("--limit", type=int, default=None, metavar="N", help="first N rows per file")
+    p.add_argument("--json", action="store_true", help='print {"rows": [...], "maps": [...]}')
+    p.add_argument(
+        "--plot",
+        type=Path,
+        default=None,
+        metavar="DIR",
+        help=f"write {PLOT_NAME} (time and expansion rate per map) into DIR",
+    )
+    p.set_defaults(run=run)
+
+
+def _plot_dir(path: Path) -> Path:
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UsageError(f"--plot folder {str(path)!r} cannot be created: {exc.strerror}") from None
+    if not path.is_dir():
+        raise UsageError(f"--plot {str(path)!r} is not a folder")
+    return path
+
+
+def report_text(report: MovingAIReport, wall_s: float) -> str:
+    """The per-map table and a total line."""
+    header = (
+        f"{'scenario file':<34} {'map':<28} {'rows':>6} {'solved':>6} {'matched':>7} "
+        f"{'worst err':>9} {'med ms':>8} {'p95 ms':>8} {'Mexp/s':>7}"
+    )
+    lines = [header, "-" * len(header)]
+    for m in report.maps:
+        lines.append(
+            f"{m.label:<34} {m.map:<28} {m.rows:>6} {m.solved:>6} {m.matched:>7} "
+            f"{m.worst_error:>9.2e} {m.median_time_ms:>8.3f} {m.p95_time_ms:>8.3f} "
+            f"{m.expansions_per_s / 1e6:>7.2f}"
+        )
+    n = len(report.rows)
+    matched = n - len(report.mismatches)
+    lines.append("-" * len(header))
+    verdict = "all matched" if matched == n else f"{n - matched} MISMATCHED"
+    lines.append(
+        f"{n} rows in {len(report.maps)} files: {matched} matched ({verdict}); "
+        f"search {report.total_time_ms / 1e3:.2f} s, wall {wall_s:.2f} s"
+    )
+    return "\n".join(lines)
+
+
+def _report_mismatches(report: MovingAIReport) -> None:
+    for r in report.mismatches:
+        got = f"{r.length:.8g}" if r.length != float("inf") else "no path"
+        print(
+            f"clearnav: mismatch: {r.scen} row {r.index}: start {r.start} goal {r.goal}: "
+            f"expected {r.optimal:.8g}, got {got} (tolerance {r.tolerance:.2g})",
+            file=sys.stderr,
+        )
+
+
+def run(args: argparse.Namespace) -> int:
+    if args.limit is not None and args.limit <= 0:
+        raise UsageError(f"--limit must be a positive integer, got {args.limit}")
+    plot_dir = None if args.plot is None else _plot_dir(args.plot)
+    progress = Progress("movingai rows")
+    t0 = time.perf_counter()
+    try:
+        report = run_movingai(args.paths, limit=args.limit, progress=progress)
+    finally:
+        progress.close()
+    wall_s = time.perf_counter() - t0
+    if args.json:
+        print_json(report.as_dict())
+    else:
+        print(report_text(report, wall_s))
+    if plot_dir is not None:
+        from clearnav.viz.movingai_summary import plot_movingai_summary
+
+        out = plot_movingai_summary(report, plot_dir / PLOT_NAME)
+        print(f"clearnav: wrote {out}", file=sys.stderr)
+    _report_mismatches(report)
+    return EXIT_MISMATCH if report.mismatches else EXIT_OK
