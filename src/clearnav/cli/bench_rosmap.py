@@ -1,9 +1,224 @@
-"""``clearnav bench rosmap``: being written (placeholder so the command group imports)."""
+"""``clearnav bench rosmap``: planners on random connected pairs of a ROS map_server map.
+
+Exit codes: 0 the run completed (whatever the planners found), 2 bad input
+(unreadable map, no free pair, unknown planner, bad λ list, non-positive pairs).
+The JSON keys are a contract that scripts depend on.
+"""
 
 from __future__ import annotations
 
+import argparse
+import math
+import time
+from pathlib import Path
 from typing import Any
+
+from clearnav.bench.rosmap import (
+    CLEARANCE_PLANNER,
+    REFERENCE_PLANNER,
+    RosmapBenchConfig,
+    RosmapReport,
+    run_rosmap_bench,
+)
+from clearnav.cli._common import EXIT_OK, UsageError, print_json
+from clearnav.cli.bench_movingai import Progress
+from clearnav.errors import ParameterError
+from clearnav.maps import read_rosmap
+from clearnav.planning import PENALTY_MODES, PLANNERS
 
 
 def register(sub: Any) -> None:
-    del sub  # registered once the command exists
+    p = sub.add_parser(
+        "rosmap",
+        help="planners on random connected pairs of a ROS map (Nav2 planner benchmark style)",
+        description="Draw seeded random start/goal pairs in known-free space where the robot "
+        "fits (connected, at least --min-distance-m apart), plan each with every planner and "
+        "λ at the same d_min = radius / resolution, and compare length and clearance. "
+        "Unknown cells are obstacles.",
+    )
+    p.add_argument("map", metavar="MAP.yaml", type=Path, help="map_server YAML file")
+    p.add_argument("--pairs", type=int, default=100, metavar="N", help="pairs (default 100)")
+    p.add_argument("--seed", type=int, default=33, help="pair generator seed (default 33)")
+    p.add_argument(
+        "--min-distance-m",
+        type=float,
+        default=3.0,
+        metavar="M",
+        help="least start-goal distance, metres (default 3.0)",
+    )
+    p.add_argument(
+        "--robot-radius",
+        type=float,
+        default=0.2,
+        metavar="M",
+        help="robot radius, metres; d_min = radius / resolution (default 0.2)",
+    )
+    p.add_argument(
+        "--safe-margin-m",
+        type=float,
+        default=0.1,
+        metavar="M",
+        help="Safe%% counts path cells with clearance >= radius + margin (default 0.1)",
+    )
+    p.add_argument(
+        "--planners",
+        default=f"{REFERENCE_PLANNER},{CLEARANCE_PLANNER}",
+        metavar="LIST",
+        help=f"comma-separated, from {', '.join(PLANNERS)} (default astar,clearance-astar)",
+    )
+    p.add_argument(
+        "--lambdas",
+        default="8",
+        metavar="LIST",
+        help="comma-separated λ >= 0 for clearance-astar (default 8)",
+    )
+    p.add_argument(
+        "--penalty",
+        choices=PENALTY_MODES,
+        default="path",
+        help="how clearance-astar applies λ (default path)",
+    )
+    p.add_argument("--json", action="store_true", help='print {"pairs": [...], "summary": [...]}')
+    p.set_defaults(run=run)
+
+
+def _split(flag: str, text: str) -> list[str]:
+    items = [item.strip() for item in text.split(",")]
+    if not text.strip() or any(not item for item in items):
+        raise UsageError(f"{flag} {text!r}: expected a comma-separated list without empty items")
+    return items
+
+
+def parse_planners(text: str) -> tuple[str, ...]:
+    """``"astar,clearance-astar"`` as a tuple of known planner names."""
+    names = _split("--planners", text)
+    unknown = [n for n in names if n not in PLANNERS]
+    if unknown:
+        raise UsageError(
+            f"--planners: unknown planner {', '.join(repr(n) for n in unknown)}; "
+            f"choose from {', '.join(PLANNERS)}"
+        )
+    if len(set(names)) != len(names):
+        raise UsageError(f"--planners {text!r}: a planner is listed twice")
+    return tuple(names)
+
+
+def parse_lambdas(text: str) -> tuple[float, ...]:
+    """``"2,8"`` as a tuple of finite λ >= 0."""
+    out = []
+    for item in _split("--lambdas", text):
+        try:
+            value = float(item)
+        except ValueError:
+            raise UsageError(f"--lambdas {text!r}: {item!r} is not a number") from None
+        if not math.isfinite(value) or value < 0:
+            raise UsageError(f"--lambdas {text!r}: λ must be a finite number >= 0, got {item}")
+        out.append(value)
+    if len(set(out)) != len(out):
+        raise UsageError(f"--lambdas {text!r}: a value is listed twice")
+    return tuple(out)
+
+
+def config_from_args(args: argparse.Namespace) -> RosmapBenchConfig:
+    """The benchmark configuration the flags describe; bad values raise UsageError."""
+    if args.pairs <= 0:
+        raise UsageError(f"--pairs must be a positive integer, got {args.pairs}")
+    if args.seed < 0:
+        raise UsageError(f"--seed must be >= 0, got {args.seed}")
+    planners = parse_planners(args.planners)
+    lambdas = parse_lambdas(args.lambdas)
+    try:
+        return RosmapBenchConfig(
+            pairs=args.pairs,
+            seed=args.seed,
+            min_distance_m=args.min_distance_m,
+            robot_radius_m=args.robot_radius,
+            safe_margin_m=args.safe_margin_m,
+            planners=planners,
+            lambdas=lambdas,
+            penalty=args.penalty,
+        )
+    except ParameterError as exc:
+        flags = {
+            "min_distance_m": "--min-distance-m",
+            "robot_radius_m": "--robot-radius",
+            "safe_margin_m": "--safe-margin-m",
+        }
+        message = str(exc)
+        for name, flag in flags.items():
+            message = message.replace(name, flag)
+        raise UsageError(message) from None
+
+
+def _num(value: float, fmt: str) -> str:
+    return "—" if math.isnan(value) else format(value, fmt)
+
+
+def _signed(value: float, fmt: str) -> str:
+    return "n/a" if math.isnan(value) else format(value, "+" + fmt)
+
+
+def report_text(report: RosmapReport, wall_s: float) -> str:
+    """Header, the per-planner table, and the plain-words comparison with A*."""
+    cfg = report.config
+    lines = [
+        f"rosmap benchmark on {report.map_name} ({report.width}x{report.height} cells, "
+        f"{report.resolution_m:g} m/cell): {len(report.pairs)} pairs (seed {cfg.seed}, "
+        f">= {cfg.min_distance_m:g} m apart), robot radius {cfg.robot_radius_m:g} m "
+        f"(d_min {report.d_min_cells:.2f} cells), Safe% at >= {report.safe_clearance_m:g} m, "
+        f"penalty {cfg.penalty}",
+        f"  {report.passable_cells} of {report.free_cells} known-free cells fit the robot; "
+        f"clearance map {report.clearance_ms:.1f} ms",
+        "",
+    ]
+    header = (
+        f"{'planner':<22} {'success':>7} {'length m':>9} {'min clr m':>9} {'mean clr m':>10} "
+        f"{'Safe%':>6} {'med ms':>8} {'mean exp':>9}"
+    )
+    lines += [header, "-" * len(header)]
+    for s in report.summary:
+        lines.append(
+            f"{s.label:<22} {100 * s.success_rate:>6.1f}% {_num(s.mean_length_m, '9.2f')} "
+            f"{_num(s.mean_min_clearance_m, '9.3f')} {_num(s.mean_clearance_m, '10.3f')} "
+            f"{_num(s.mean_safe_pct, '6.1f')} {s.median_time_ms:>8.2f} {s.mean_expansions:>9.0f}"
+        )
+    lines.append("")
+    if not report.comparisons:
+        lines.append(
+            f"(no comparison: it needs both {REFERENCE_PLANNER} and {CLEARANCE_PLANNER} "
+            f"in --planners)"
+        )
+    for c in report.comparisons:
+        who = f"{CLEARANCE_PLANNER} λ={c.lambda_:g}"
+        if c.common_pairs == 0:
+            lines.append(f"{who} vs {REFERENCE_PLANNER}: no pair solved by both.")
+            continue
+        direction = "farther from" if c.clearance_gain_m >= 0 else "closer to"
+        lines.append(
+            f"{who} vs {REFERENCE_PLANNER}, over the {c.common_pairs} pairs both solved: "
+            f"paths keep on average {abs(c.clearance_gain_m):.3f} m "
+            f"({_signed(c.clearance_gain_pct, '.1f')}%) {direction} obstacles "
+            f"(mean clearance {c.mean_clearance_m:.3f} m vs {c.astar_mean_clearance_m:.3f} m; "
+            f"mean minimum {c.mean_min_clearance_m:.3f} m vs {c.astar_mean_min_clearance_m:.3f} m) "
+            f"and are {_signed(c.length_cost_m, '.3f')} m ({_signed(c.length_cost_pct, '.2f')}%) "
+            f"longer ({c.mean_length_m:.2f} m vs {c.astar_mean_length_m:.2f} m)."
+        )
+    lines.append(f"wall time {wall_s:.2f} s")
+    return "\n".join(lines)
+
+
+def run(args: argparse.Namespace) -> int:
+    config = config_from_args(args)
+    grid = read_rosmap(args.map)
+    progress = Progress(f"rosmap {grid.name} queries")
+    t0 = time.perf_counter()
+    try:
+        report = run_rosmap_bench(grid, config, progress=progress)
+    finally:
+        progress.close()
+    wall_s = time.perf_counter() - t0
+    if args.json:
+        print_json(report.as_dict())
+    else:
+        print(report_text(report, wall_s))
+    return EXIT_OK
