@@ -25,7 +25,7 @@ except ImportError as exc:  # pragma: no cover - exercised only without the extr
         "clearnav.viz needs matplotlib: install the extra with pip install 'clearnav[viz]'"
     ) from exc
 
-__all__ = ["PATH_COLOURS", "plot_plan", "plt"]
+__all__ = ["PATH_COLOURS", "ListedColormap", "plot_plan", "plt"]
 
 # Colour-blind-safe (Okabe–Ito), readable on the viridis heat map.
 PATH_COLOURS = ("#ffffff", "#e69f00", "#56b4e9", "#009e73", "#f0e442", "#d55e00", "#cc79a7")

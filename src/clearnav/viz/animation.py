@@ -1,0 +1,246 @@
+"""Animated runs and run figures: the robot's footprint following a path over the map.
+
+The animation shows the map and clearance heat map (metres, y up), the planned
+path, the executed trail, the footprint circle with a heading tick and the
+controller's lookahead point. GIFs use Pillow; MP4 needs ffmpeg, taken from the
+``video`` extra (imageio-ffmpeg ships the binary) or the PATH.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import shutil
+import sys
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import NDArray
+
+from clearnav import _validate
+from clearnav.errors import ClearnavError, ParameterError
+from clearnav.grid.clearance import ClearanceMap
+from clearnav.grid.occupancy import OccupancyGrid
+from clearnav.sim.state import SimTrace
+from clearnav.viz import figures as _figures
+
+plt = _figures.plt
+from matplotlib import animation as _mpl_animation  # noqa: E402  (after the Agg backend is chosen)
+from matplotlib.artist import Artist  # noqa: E402
+from matplotlib.axes import Axes  # noqa: E402
+from matplotlib.patches import Circle  # noqa: E402
+
+__all__ = ["animate_run", "ffmpeg_path", "frame_indices", "plot_run"]
+
+MAX_FRAMES = 240  # size cap: a run longer than this is shown with frames skipped
+FPS = 20
+
+
+def frame_indices(n_steps: int, *, max_frames: int = MAX_FRAMES) -> NDArray[np.int64]:
+    """Indices of the steps drawn: evenly spread, always the first and the last.
+
+    >>> frame_indices(10, max_frames=4).tolist()
+    [0, 3, 6, 9]
+    """
+    n = _validate.count("n_steps", n_steps)
+    m = _validate.count("max_frames", max_frames, minimum=2)
+    if n <= m:
+        return np.arange(n, dtype=np.int64)
+    return np.unique(np.round(np.linspace(0, n - 1, m)).astype(np.int64))
+
+
+def ffmpeg_path() -> str | None:
+    """An ffmpeg executable: the ``video`` extra's bundled one, else the PATH's, else None."""
+    try:
+        import imageio_ffmpeg
+
+        exe: str = imageio_ffmpeg.get_ffmpeg_exe()
+        return exe
+    except (ImportError, RuntimeError):
+        return shutil.which("ffmpeg")
+
+
+def _map_axes(ax: Axes, grid: OccupancyGrid, clearance: ClearanceMap) -> None:
+    res = grid.resolution_m
+    extent = (
+        grid.origin_x_m,
+        grid.origin_x_m + grid.width * res,
+        grid.origin_y_m,
+        grid.origin_y_m + grid.height * res,
+    )
+    heat = np.where(np.isfinite(clearance.distance_cells), clearance.distance_cells * res, np.nan)
+    heat = np.ma.masked_where(grid.occupied | grid.unknown_mask, heat)
+    ax.imshow(heat, origin="lower", extent=extent, cmap="viridis", alpha=0.85)
+    layers = np.zeros(grid.shape, dtype=np.int8)
+    layers[grid.unknown_mask] = 1
+    layers[grid.occupied] = 2
+    ax.imshow(
+        np.ma.masked_where(layers == 0, layers),
+        origin="lower",
+        extent=extent,
+        cmap=_figures.ListedColormap(["#9e9e9e", "#000000"]),
+        vmin=1,
+        vmax=2,
+        interpolation="nearest",
+    )
+    ax.set_xlim(extent[0], extent[1])
+    ax.set_ylim(extent[2], extent[3])
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_aspect("equal")
+
+
+def _progress(label: str) -> Callable[[int, int], None]:
+    """A one-line progress counter on stderr when it is a terminal; silent otherwise."""
+    if not sys.stderr.isatty():
+        return lambda done, total: None
+
+    def show(done: int, total: int) -> None:
+        end = "\n" if done + 1 >= total else ""
+        print(f"\r{label}: frame {done + 1}/{total}", end=end, file=sys.stderr, flush=True)
+
+    return show
+
+
+def animate_run(
+    grid: OccupancyGrid,
+    clearance: ClearanceMap,
+    trace: SimTrace,
+    out_path: str | os.PathLike[str],
+    *,
+    robot_radius_m: float,
+    title: str = "",
+    max_frames: int = MAX_FRAMES,
+    max_pixels: int = 640,
+) -> Path:
+    """Write the run as an animated GIF (``.gif``) or an MP4 (``.mp4``).
+
+    At most ``max_frames`` frames (steps skipped evenly) at 20 frames per second,
+    and at most ``max_pixels`` on the longer side, keep GIFs small.
+    """
+    out = Path(out_path)
+    suffix = out.suffix.lower()
+    if suffix not in (".gif", ".mp4"):
+        raise ParameterError(f"animation must be a .gif or .mp4 file, got {str(out)!r}")
+    if not out.parent.is_dir():
+        raise ParameterError(f"animation folder {str(out.parent)!r} does not exist")
+    radius = _validate.positive("robot_radius_m", robot_radius_m)
+    if len(trace) == 0:
+        raise ParameterError("the trace is empty: nothing to animate")
+    ffmpeg = None
+    if suffix == ".mp4":
+        ffmpeg = ffmpeg_path()
+        if ffmpeg is None:
+            raise ClearnavError(
+                "writing .mp4 needs ffmpeg: install the extra with pip install 'clearnav[video]'"
+                " or write a .gif"
+            )
+    frames = frame_indices(len(trace), max_frames=max_frames)
+    aspect = grid.height / grid.width
+    dpi = 80
+    width_in = max_pixels / dpi if aspect <= 1 else max_pixels / dpi / aspect
+    fig, ax = plt.subplots(figsize=(width_in, max(2.5, width_in * aspect + 0.6)), dpi=dpi)
+    try:
+        _map_axes(ax, grid, clearance)
+        path = trace.path_world_m
+        ax.plot(path[:, 0], path[:, 1], color="white", linewidth=1.5, linestyle="--", label="plan")
+        (trail,) = ax.plot([], [], color="#e69f00", linewidth=2.0, label="executed")
+        body = Circle((trace.x_m[0], trace.y_m[0]), radius, facecolor="#d55e00", alpha=0.55,
+                      edgecolor="white", linewidth=1.2, zorder=5)  # fmt: skip
+        ax.add_patch(body)
+        (heading,) = ax.plot([], [], color="white", linewidth=1.5, zorder=6)
+        (carrot,) = ax.plot([], [], marker="x", color="#f0e442", markersize=9, linestyle="none",
+                            markeredgewidth=2, label="lookahead", zorder=6)  # fmt: skip
+        stamp = ax.text(0.01, 0.99, "", transform=ax.transAxes, va="top", fontsize=8,
+                        color="white", bbox={"facecolor": "black", "alpha": 0.5, "pad": 2})  # fmt: skip
+        ax.legend(loc="lower right", fontsize=7, framealpha=0.7)
+        ax.set_title(title, fontsize=9)
+        fig.tight_layout()
+        progress = _progress(out.name)
+
+        def draw(i: int) -> tuple[Artist, ...]:
+            k = int(frames[i])
+            x, y, yaw = trace.x_m[k], trace.y_m[k], trace.yaw_rad[k]
+            trail.set_data(trace.x_m[: k + 1], trace.y_m[: k + 1])
+            body.center = (x, y)
+            body.set_facecolor("#cc0000" if trace.contact[k] else "#d55e00")
+            heading.set_data([x, x + radius * math.cos(yaw)], [y, y + radius * math.sin(yaw)])
+            lx, ly = trace.lookahead_m[k]
+            carrot.set_data([lx] if np.isfinite(lx) else [], [ly] if np.isfinite(ly) else [])
+            stamp.set_text(f"t = {trace.t_s[k]:5.2f} s   v = {trace.v_mps[k]:4.2f} m/s")
+            progress(i, len(frames))
+            return trail, body, heading, carrot, stamp
+
+        anim = _mpl_animation.FuncAnimation(fig, draw, frames=len(frames), blit=False)
+        writer: _mpl_animation.AbstractMovieWriter
+        if suffix == ".gif":
+            writer = _mpl_animation.PillowWriter(fps=FPS)
+        else:
+            plt.rcParams["animation.ffmpeg_path"] = ffmpeg
+            writer = _mpl_animation.FFMpegWriter(fps=FPS, codec="libx264",
+                                                 extra_args=["-pix_fmt", "yuv420p"])  # fmt: skip
+        try:
+            anim.save(str(out), writer=writer, dpi=dpi)
+        except (OSError, ValueError) as exc:
+            raise ClearnavError(f"cannot write animation {str(out)!r}: {exc}") from None
+    finally:
+        plt.close(fig)
+    return out
+
+
+def plot_run(
+    grid: OccupancyGrid,
+    clearance: ClearanceMap,
+    trace: SimTrace,
+    out_path: str | os.PathLike[str],
+    *,
+    robot_radius_m: float,
+    executed_clearance_m: NDArray[np.float64] | None = None,
+    title: str = "",
+) -> Path:
+    """A static figure: planned vs executed path on the map, speed and clearance over time.
+
+    ``executed_clearance_m`` (N,) is the exact clearance of the robot centre at each
+    step; the footprint radius is drawn as the contact line.
+    """
+    out = Path(out_path)
+    if not out.parent.is_dir():
+        raise ParameterError(f"plot folder {str(out.parent)!r} does not exist")
+    radius = _validate.positive("robot_radius_m", robot_radius_m)
+    fig = plt.figure(figsize=(11.0, 5.6), dpi=120)
+    try:
+        grid_spec = fig.add_gridspec(2, 2, width_ratios=(1.25, 1.0))
+        ax_map = fig.add_subplot(grid_spec[:, 0])
+        ax_v = fig.add_subplot(grid_spec[0, 1])
+        ax_c = fig.add_subplot(grid_spec[1, 1], sharex=ax_v)
+        _map_axes(ax_map, grid, clearance)
+        path = trace.path_world_m
+        ax_map.plot(path[:, 0], path[:, 1], color="white", linestyle="--", linewidth=1.6,
+                    label="planned")  # fmt: skip
+        ax_map.plot(trace.x_m, trace.y_m, color="#e69f00", linewidth=2.0, label="executed")
+        hits = np.flatnonzero(trace.contact)
+        if hits.size:
+            ax_map.plot(trace.x_m[hits], trace.y_m[hits], "o", color="#cc0000", markersize=3,
+                        label="contact")  # fmt: skip
+        ax_map.add_patch(Circle((trace.x_m[-1], trace.y_m[-1]), radius, facecolor="none",
+                                edgecolor="#d55e00", linewidth=1.5))  # fmt: skip
+        ax_map.legend(loc="lower right", fontsize=8, framealpha=0.8)
+        ax_map.set_title(title or "planned vs executed path", fontsize=10)
+        ax_v.plot(trace.t_s, trace.v_mps, color="#0072b2", label="v (m/s)")
+        ax_v.plot(trace.t_s, trace.omega_radps, color="#cc79a7", label="ω (rad/s)")
+        ax_v.set_ylabel("speed")
+        ax_v.legend(fontsize=8, loc="upper right")
+        ax_v.grid(True, alpha=0.3)
+        if executed_clearance_m is not None:
+            ax_c.plot(trace.t_s, executed_clearance_m, color="#009e73", label="centre clearance")
+        ax_c.axhline(radius, color="#d55e00", linestyle=":", label="robot radius (contact)")
+        ax_c.set_xlabel("time (s)")
+        ax_c.set_ylabel("clearance (m)")
+        ax_c.legend(fontsize=8, loc="upper right")
+        ax_c.grid(True, alpha=0.3)
+        fig.tight_layout()
+        fig.savefig(out)
+    finally:
+        plt.close(fig)
+    return out
