@@ -320,3 +320,12 @@ def test_full_default_run_on_the_largest_map(
     [comparison] = data["comparison"]
     assert comparison["common_pairs"] == 100
     assert comparison["clearance_gain_m"] > 0
+
+
+def test_a_map_without_obstacles_still_reports(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    grid = OccupancyGrid(np.zeros((20, 20), dtype=bool), resolution_m=0.5)
+    code, out, err = run(capsys, str(write_rosmap(grid, tmp_path / "open.yaml")), "--pairs", "4")
+    assert code == 0, err
+    assert "clearance cannot be compared" in out

@@ -193,15 +193,22 @@ def report_text(report: RosmapReport, wall_s: float) -> str:
         if c.common_pairs == 0:
             lines.append(f"{who} vs {REFERENCE_PLANNER}: no pair solved by both.")
             continue
-        direction = "farther from" if c.clearance_gain_m >= 0 else "closer to"
+        if math.isfinite(c.clearance_gain_m):
+            direction = "farther from" if c.clearance_gain_m >= 0 else "closer to"
+            clearance = (
+                f"paths keep on average {abs(c.clearance_gain_m):.3f} m "
+                f"({_signed(c.clearance_gain_pct, '.1f')}%) {direction} obstacles "
+                f"(mean clearance {c.mean_clearance_m:.3f} m vs "
+                f"{c.astar_mean_clearance_m:.3f} m; mean minimum "
+                f"{c.mean_min_clearance_m:.3f} m vs {c.astar_mean_min_clearance_m:.3f} m)"
+            )
+        else:
+            clearance = "clearance cannot be compared (no obstacle on the map: it is infinite)"
         lines.append(
             f"{who} vs {REFERENCE_PLANNER}, over the {c.common_pairs} pairs both solved: "
-            f"paths keep on average {abs(c.clearance_gain_m):.3f} m "
-            f"({_signed(c.clearance_gain_pct, '.1f')}%) {direction} obstacles "
-            f"(mean clearance {c.mean_clearance_m:.3f} m vs {c.astar_mean_clearance_m:.3f} m; "
-            f"mean minimum {c.mean_min_clearance_m:.3f} m vs {c.astar_mean_min_clearance_m:.3f} m) "
-            f"and are {_signed(c.length_cost_m, '.3f')} m ({_signed(c.length_cost_pct, '.2f')}%) "
-            f"longer ({c.mean_length_m:.2f} m vs {c.astar_mean_length_m:.2f} m)."
+            f"{clearance} and are {_signed(c.length_cost_m, '.3f')} m "
+            f"({_signed(c.length_cost_pct, '.2f')}%) longer "
+            f"({c.mean_length_m:.2f} m vs {c.astar_mean_length_m:.2f} m)."
         )
     lines.append(f"wall time {wall_s:.2f} s")
     return "\n".join(lines)

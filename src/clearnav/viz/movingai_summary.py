@@ -96,6 +96,8 @@ def plot_movingai_summary(
         ax_r.set_xlim(0, max(top * 1.25, 1e-3))
         ax_r.grid(axis="x", alpha=0.3)
 
+        # Big files are drawn first so that the small ones stay visible on top.
+        layer = {id(m): z for z, m in enumerate(sorted(maps, key=lambda m: -m.rows))}
         for k, m in enumerate(maps):
             rows = [r for r in report.rows if str(r.scen) == m.scen]
             ax_s.scatter(
@@ -107,6 +109,7 @@ def plot_movingai_summary(
                 marker=_MARKERS[k % len(_MARKERS)],
                 linewidths=0,
                 label=m.label,
+                zorder=2 + layer[id(m)],
             )
         ax_s.set_xscale("log")
         ax_s.set_yscale("log")
