@@ -9,7 +9,8 @@ The tree::
     ClearnavError
     ├── ParameterError (ValueError)      a parameter breaks its rule (NaN, negative, unknown name)
     ├── MapError (ValueError)            a grid or map is unusable
-    │   └── MapFormatError               a map file is malformed or unreadable
+    │   ├── MapFormatError               a map file is malformed or unreadable
+    │   └── NoFreePairError              no two connected free cells far enough apart
     └── RequestError (ValueError)        a planning request cannot be served
         ├── OutOfBoundsError             start or goal outside the map
         ├── CellBlockedError             start or goal on an obstacle (or unknown cell)
@@ -26,6 +27,7 @@ __all__ = [
     "InsufficientClearanceError",
     "MapError",
     "MapFormatError",
+    "NoFreePairError",
     "OutOfBoundsError",
     "ParameterError",
     "RequestError",
@@ -46,6 +48,10 @@ class MapError(ClearnavError, ValueError):
 
 class MapFormatError(MapError):
     """A map file is malformed, inconsistent or unreadable."""
+
+
+class NoFreePairError(MapError):
+    """The map has no two connected free cells far enough apart for the robot."""
 
 
 class RequestError(ClearnavError, ValueError):

@@ -28,7 +28,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from clearnav import _validate
-from clearnav.errors import MapError, ParameterError
+from clearnav.errors import NoFreePairError, ParameterError
 from clearnav.grid.clearance import ClearanceMap, clearance_map, d_min_from_radius
 from clearnav.grid.occupancy import OccupancyGrid
 from clearnav.planning import PENALTY_MODES, PLANNERS, PenaltyMode, PlanResult, path_metrics
@@ -54,10 +54,6 @@ REFERENCE_PLANNER = "astar"
 
 # Random goals tried inside a component before listing every far-enough cell.
 _GOAL_DRAWS = 32
-
-
-class NoFreePairError(MapError):
-    """The map has no two connected free cells far enough apart for the robot."""
 
 
 @dataclass(frozen=True, kw_only=True)

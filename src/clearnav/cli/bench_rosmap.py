@@ -13,6 +13,7 @@ import time
 from pathlib import Path
 from typing import Any
 
+from clearnav._progress import Progress
 from clearnav.bench.rosmap import (
     CLEARANCE_PLANNER,
     REFERENCE_PLANNER,
@@ -21,7 +22,6 @@ from clearnav.bench.rosmap import (
     run_rosmap_bench,
 )
 from clearnav.cli._common import EXIT_OK, UsageError, print_json
-from clearnav.cli.bench_movingai import Progress
 from clearnav.errors import ParameterError
 from clearnav.maps import read_rosmap
 from clearnav.planning import PENALTY_MODES, PLANNERS

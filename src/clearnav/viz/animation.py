@@ -11,14 +11,13 @@ from __future__ import annotations
 import math
 import os
 import shutil
-import sys
-from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 from numpy.typing import NDArray
 
 from clearnav import _validate
+from clearnav._progress import Progress
 from clearnav.errors import ClearnavError, ParameterError
 from clearnav.grid.clearance import ClearanceMap
 from clearnav.grid.occupancy import OccupancyGrid
@@ -91,18 +90,6 @@ def _map_axes(ax: Axes, grid: OccupancyGrid, clearance: ClearanceMap) -> None:
     ax.set_aspect("equal")
 
 
-def _progress(label: str) -> Callable[[int, int], None]:
-    """A one-line progress counter on stderr when it is a terminal; silent otherwise."""
-    if not sys.stderr.isatty():
-        return lambda done, total: None
-
-    def show(done: int, total: int) -> None:
-        end = "\n" if done + 1 >= total else ""
-        print(f"\r{label}: frame {done + 1}/{total}", end=end, file=sys.stderr, flush=True)
-
-    return show
-
-
 def animate_run(
     grid: OccupancyGrid,
     clearance: ClearanceMap,
@@ -157,7 +144,7 @@ def animate_run(
         ax.legend(loc="lower right", fontsize=7, framealpha=0.7)
         ax.set_title(title, fontsize=9)
         fig.tight_layout()
-        progress = _progress(out.name)
+        progress = Progress(f"{out.name} frames")
 
         def draw(i: int) -> tuple[Artist, ...]:
             k = int(frames[i])
@@ -169,7 +156,7 @@ def animate_run(
             lx, ly = trace.lookahead_m[k]
             carrot.set_data([lx] if np.isfinite(lx) else [], [ly] if np.isfinite(ly) else [])
             stamp.set_text(f"t = {trace.t_s[k]:5.2f} s   v = {trace.v_mps[k]:4.2f} m/s")
-            progress(i, len(frames))
+            progress(i + 1, len(frames))
             return trail, body, heading, carrot, stamp
 
         anim = _mpl_animation.FuncAnimation(fig, draw, frames=len(frames), blit=False)
@@ -182,6 +169,7 @@ def animate_run(
                                                  extra_args=["-pix_fmt", "yuv420p"])  # fmt: skip
         try:
             anim.save(str(out), writer=writer, dpi=dpi)
+            progress.close()
         except (OSError, ValueError) as exc:
             raise ClearnavError(f"cannot write animation {str(out)!r}: {exc}") from None
     finally:
