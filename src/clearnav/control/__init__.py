@@ -1,0 +1,35 @@
+"""Path-following controllers: a robot state and a path in, a velocity command out.
+
+One interface (:class:`Controller`: ``compute(state, path) -> ControlOutput`` and
+``reset()``) and four controllers, by name in :data:`CONTROLLERS`:
+
+* ``paper`` — the paper's heading follower (:class:`PaperFollower`);
+* ``pure-pursuit`` — geometric pure pursuit, Coulter 1992 (:class:`PurePursuit`);
+* ``adaptive`` — speed- and curvature-adapted lookahead (:class:`AdaptivePurePursuit`);
+* ``regulated`` — Nav2's Regulated Pure Pursuit (:class:`RegulatedPurePursuit`).
+"""
+
+from clearnav.control.adaptive import AdaptiveParams, AdaptivePurePursuit, path_curvature_ahead
+from clearnav.control.base import Controller, ControlOutput
+from clearnav.control.paper import PaperFollower, PaperFollowerParams
+from clearnav.control.pure_pursuit import PurePursuit, PurePursuitParams, pursuit_curvature
+from clearnav.control.registry import CONTROLLER_PARAMS, CONTROLLERS, make_controller
+from clearnav.control.regulated import RegulatedParams, RegulatedPurePursuit
+
+__all__ = [
+    "CONTROLLERS",
+    "CONTROLLER_PARAMS",
+    "AdaptiveParams",
+    "AdaptivePurePursuit",
+    "ControlOutput",
+    "Controller",
+    "PaperFollower",
+    "PaperFollowerParams",
+    "PurePursuit",
+    "PurePursuitParams",
+    "RegulatedParams",
+    "RegulatedPurePursuit",
+    "make_controller",
+    "path_curvature_ahead",
+    "pursuit_curvature",
+]

@@ -1,0 +1,86 @@
+"""Geometric pure pursuit (Coulter 1992) with a fixed lookahead distance.
+
+R. C. Coulter, "Implementation of the Pure Pursuit Path Tracking Algorithm",
+CMU-RI-TR-92-01, 1992: the goal point is where the circle of radius L around the
+robot meets the path ahead; the arc through the robot tangent to its heading and
+through that point has curvature ``κ = 2·y/L²`` (``y`` = lateral offset of the
+point in the robot frame), and the robot drives it at ``ω = v·κ``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from numpy.typing import ArrayLike
+
+from clearnav import _validate
+from clearnav.control._path import PathTracker, carrot_on_circle, distance_to_goal, to_robot_frame
+from clearnav.control.base import STOP, ControlOutput, point_tuple
+from clearnav.sim.state import RobotState, VelocityCommand
+
+__all__ = ["PurePursuit", "PurePursuitParams", "pursuit_curvature"]
+
+
+@dataclass(frozen=True, kw_only=True)
+class PurePursuitParams:
+    """Pure pursuit parameters.
+
+    Attributes
+    ----------
+    lookahead_m : float
+        Radius L of the lookahead circle, metres (Nav2's ``lookahead_dist`` default).
+    desired_speed_mps : float
+        Constant forward speed, m/s.
+    goal_tolerance_m : float
+        Distance to the last path point at which the goal counts as reached, metres.
+    """
+
+    lookahead_m: float = 0.6
+    desired_speed_mps: float = 0.5
+    goal_tolerance_m: float = 0.25
+
+    def __post_init__(self) -> None:
+        for name in ("lookahead_m", "desired_speed_mps", "goal_tolerance_m"):
+            object.__setattr__(self, name, _validate.positive(name, getattr(self, name)))
+
+
+def pursuit_curvature(x_local_m: float, y_local_m: float) -> float:
+    """Curvature (1/m) of the arc tangent to the heading through a robot-frame point.
+
+    ``κ = 2·y / (x² + y²)``; 0 for the robot's own position.
+
+    >>> pursuit_curvature(1.0, 1.0)  # a quarter circle of radius 1 m
+    1.0
+    """
+    d2 = x_local_m * x_local_m + y_local_m * y_local_m
+    return 0.0 if d2 == 0.0 else 2.0 * y_local_m / d2
+
+
+class PurePursuit:
+    """Geometric pure pursuit (``pure-pursuit`` in :data:`~clearnav.control.CONTROLLERS`).
+
+    Goal point: the intersection of the lookahead circle with the path segments
+    forward of the closest point (the last point near the end of the path). The
+    speed is constant; ``ω = v·κ`` with ``κ = 2·y/d²`` and ``d`` the distance to the
+    goal point (= L except near the end). No yaw-rate clamp of its own: the
+    robot's limits saturate ``ω``.
+    """
+
+    def __init__(self, params: PurePursuitParams | None = None) -> None:
+        self.params = PurePursuitParams() if params is None else params
+        self._tracker = PathTracker()
+
+    def reset(self) -> None:
+        """Forget the progress along the path."""
+        self._tracker.reset()
+
+    def compute(self, state: RobotState, path_world_m: ArrayLike) -> ControlOutput:
+        """The command for ``state`` following the (N, 2) path in metres."""
+        p = self.params
+        path, _, proj = self._tracker.locate(state, path_world_m)
+        if distance_to_goal(state, path) < p.goal_tolerance_m:
+            return ControlOutput(STOP, point_tuple(path[-1]), goal_reached=True)
+        carrot = carrot_on_circle(path, proj, state.x_m, state.y_m, p.lookahead_m)
+        kappa = pursuit_curvature(*to_robot_frame(state, carrot))
+        v = p.desired_speed_mps
+        return ControlOutput(VelocityCommand(v, v * kappa), point_tuple(carrot))

@@ -1,0 +1,99 @@
+"""Every controller in closed loop on the paper's Open World and the clearance scenarios.
+
+Paths come from Clearance A* (λ = 8, path penalty) with ``d_min`` from the robot
+radius, on a Euclidean clearance map whose border counts as an obstacle. The
+robot starts at the path start, facing along it; the footprint is exact.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import cache
+
+import numpy as np
+import pytest
+from numpy.typing import NDArray
+
+from clearnav.control import CONTROLLERS, make_controller
+from clearnav.grid import OccupancyGrid, clearance_map, d_min_from_radius
+from clearnav.maps import CLEARANCE_SCENARIOS, get_scenario
+from clearnav.planning import clearance_astar
+from clearnav.sim import RobotState, SimOutcome, SimParams, SimResult, simulate
+
+PAPER_ROBOT_RADIUS_M = 0.2
+
+
+@cache
+def planned(name: str) -> tuple[OccupancyGrid, NDArray[np.float64], float]:
+    sc = get_scenario(name)
+    radius = sc.robot_radius_m or PAPER_ROBOT_RADIUS_M
+    cmap = clearance_map(sc.grid, border_is_obstacle=True)
+    d_min = d_min_from_radius(radius, sc.grid.resolution_m)
+    plan = clearance_astar(
+        sc.grid, sc.start_cell, sc.goal_cell, min_clearance=d_min, clearance=cmap
+    )
+    assert plan.found, name
+    return sc.grid, plan.path_world_m, radius
+
+
+def run(name: str, controller: str) -> SimResult:
+    grid, path, radius = planned(name)
+    k = min(5, len(path) - 1)
+    yaw = math.atan2(path[k, 1] - path[0, 1], path[k, 0] - path[0, 0])
+    extra = {"robot_radius_m": radius} if controller == "regulated" else {}
+    ctrl = make_controller(controller, grid=grid, **extra)
+    start = RobotState(x_m=float(path[0, 0]), y_m=float(path[0, 1]), yaw_rad=yaw)
+    return simulate(grid, path, ctrl, start, params=SimParams(robot_radius_m=radius))
+
+
+@pytest.mark.parametrize("controller", list(CONTROLLERS))
+@pytest.mark.parametrize("scenario", ["open-world", *CLEARANCE_SCENARIOS])
+def test_reaches_the_goal_without_contact(scenario: str, controller: str) -> None:
+    res = run(scenario, controller)
+    assert res.outcome is SimOutcome.REACHED, res.summary()
+    assert res.contacts == 0 and res.contact_time_s == 0.0
+    assert res.min_margin_m > 0.05  # every run keeps at least 5 cm between robot and obstacle
+    assert res.cross_track_max_m < 0.2
+    assert len(res.trace) == round(res.time_s / 0.05) + 1
+
+
+def corner_path() -> NDArray[np.float64]:
+    """4 m east then 4 m north, points every 5 cm: one 90° corner at (5, 1)."""
+    east = np.column_stack([np.linspace(1.0, 5.0, 81), np.full(81, 1.0)])
+    north = np.column_stack([np.full(80, 5.0), np.linspace(1.05, 5.0, 80)])
+    return np.vstack([east, north])
+
+
+@cache
+def corner_runs() -> dict[str, SimResult]:
+    grid = OccupancyGrid(np.zeros((130, 130), dtype=bool), resolution_m=0.05)
+    start = RobotState(x_m=1.0, y_m=1.0, yaw_rad=0.0)
+    return {
+        name: simulate(grid, corner_path(), make_controller(name, grid=grid), start)
+        for name in CONTROLLERS
+    }
+
+
+def test_paper_follower_cuts_the_corner_more_than_the_adaptive() -> None:
+    runs = corner_runs()
+    assert all(r.outcome is SimOutcome.REACHED for r in runs.values())
+    paper = runs["paper"].cross_track_max_m
+    # The paper's fixed 0.6 m carrot starts the turn 0.6 m early; the adaptive
+    # lookahead shrinks to its 0.3 m minimum there and cuts half as deep.
+    assert paper > 0.14
+    assert runs["adaptive"].cross_track_max_m < 0.6 * paper
+
+
+def test_regulated_at_nav2_defaults_cuts_deeper_than_the_paper() -> None:
+    """Not the ordering one might expect, and a faithful Nav2 behaviour.
+
+    With the curvature regulation, v = v_des·r/r_min for a radius r < r_min, so
+    ω = v·κ = v_des/r_min = 0.5/0.9 ≈ 0.56 rad/s whatever the curvature: the turn
+    is capped at a radius of about 0.6 m at 0.34 m/s. The velocity-scaled carrot
+    (0.5 to 0.75 m) never gets 45° off the heading, so rotate-to-heading does not
+    step in. The paper's follower turns at up to 1.2 rad/s and cuts less.
+    """
+    runs = corner_runs()
+    regulated = runs["regulated"]
+    assert regulated.trace.cmd_omega_radps.max() == pytest.approx(0.5 / 0.9, rel=1e-6)
+    assert regulated.cross_track_max_m > runs["paper"].cross_track_max_m
