@@ -40,3 +40,16 @@ def test_core_imports_no_plotting_and_no_middleware() -> None:
         [sys.executable, "-c", code], capture_output=True, text=True, check=True, timeout=120
     ).stdout.strip()
     assert out == ""
+
+
+def test_layers_point_one_way() -> None:
+    # grid → maps → planning → robot → control → sim → bench; viz, record, cli on top.
+    code = (
+        "import sys, clearnav.control\n"
+        "print(','.join(m for m in ('clearnav.sim', 'clearnav.bench', 'clearnav.viz',"
+        " 'clearnav.record', 'clearnav.cli') if m in sys.modules))"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, timeout=120
+    ).stdout.strip()
+    assert out == ""

@@ -21,7 +21,7 @@ from rosbags.typesys import Stores, get_typestore
 from clearnav.errors import ClearnavError, ParameterError
 from clearnav.grid import OccupancyGrid
 from clearnav.record import JOINT_NAMES, ROSBAG2_VERSION, TOPICS, write_rosbag
-from clearnav.sim.state import SimTrace
+from clearnav.sim.trace import SimTrace
 
 DT_S = 0.05  # 20 Hz
 N = 61  # 3 s, both ends included

@@ -13,7 +13,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from clearnav.errors import ParameterError
-from clearnav.sim.state import RobotState
+from clearnav.robot.state import RobotState
 
 # How far along the path (m) beyond the previous closest point the next one is
 # searched. The robot moves a few cm per control step; bounding the search stops

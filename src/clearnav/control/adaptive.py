@@ -38,7 +38,7 @@ from clearnav.control._path import PathTracker, carrot_on_circle, distance_to_go
 from clearnav.control.base import STOP, ControlOutput, point_tuple
 from clearnav.control.pure_pursuit import pursuit_curvature
 from clearnav.errors import ParameterError
-from clearnav.sim.state import RobotState, VelocityCommand
+from clearnav.robot.state import RobotState, VelocityCommand
 
 __all__ = ["AdaptiveParams", "AdaptivePurePursuit", "path_curvature_ahead"]
 

@@ -14,7 +14,7 @@ from typing import Protocol
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from clearnav.sim.state import RobotState, VelocityCommand
+from clearnav.robot.state import RobotState, VelocityCommand
 
 __all__ = ["STOP", "ControlOutput", "Controller"]
 

@@ -18,8 +18,7 @@ from clearnav import _validate
 from clearnav.control._path import as_path, distance_to_goal
 from clearnav.control.base import STOP, ControlOutput, point_tuple
 from clearnav.errors import ParameterError
-from clearnav.sim.kinematics import wrap_angle
-from clearnav.sim.state import RobotState, VelocityCommand
+from clearnav.robot.state import RobotState, VelocityCommand, wrap_angle
 
 __all__ = ["PaperFollower", "PaperFollowerParams"]
 

@@ -16,7 +16,7 @@ from numpy.typing import ArrayLike
 from clearnav import _validate
 from clearnav.control._path import PathTracker, carrot_on_circle, distance_to_goal, to_robot_frame
 from clearnav.control.base import STOP, ControlOutput, point_tuple
-from clearnav.sim.state import RobotState, VelocityCommand
+from clearnav.robot.state import RobotState, VelocityCommand
 
 __all__ = ["PurePursuit", "PurePursuitParams", "pursuit_curvature"]
 

@@ -46,8 +46,8 @@ from clearnav.control.pure_pursuit import pursuit_curvature
 from clearnav.errors import MapError, ParameterError
 from clearnav.grid.clearance import ClearanceMap, clearance_map
 from clearnav.grid.occupancy import OccupancyGrid
-from clearnav.sim.footprint import ExactFootprint
-from clearnav.sim.state import RobotState, VelocityCommand
+from clearnav.robot.footprint import ExactFootprint
+from clearnav.robot.state import RobotState, VelocityCommand
 
 __all__ = ["RegulatedParams", "RegulatedPurePursuit"]
 

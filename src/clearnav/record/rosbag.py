@@ -34,7 +34,7 @@ from numpy.typing import NDArray
 from clearnav import _validate
 from clearnav.errors import ParameterError
 from clearnav.grid.occupancy import OccupancyGrid
-from clearnav.sim.state import SimTrace
+from clearnav.sim.trace import SimTrace
 
 try:
     from rosbags.interfaces import (

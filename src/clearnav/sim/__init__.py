@@ -1,16 +1,22 @@
-"""Differential-drive simulation: kinematics, footprint collision, closed-loop runs."""
+"""Differential-drive simulation: kinematics, closed-loop runs, the recorded trace.
 
-from clearnav.sim.footprint import (
+Re-exports the robot types of :mod:`clearnav.robot` for convenience.
+"""
+
+from clearnav.robot import (
     FOOTPRINT_MODELS,
     ExactFootprint,
     Footprint,
     FootprintModel,
+    RobotState,
     SampledFootprint,
+    VelocityCommand,
     make_footprint,
+    wrap_angle,
 )
-from clearnav.sim.kinematics import DiffDriveLimits, step, wrap_angle
+from clearnav.sim.kinematics import DiffDriveLimits, step
 from clearnav.sim.run import SimOutcome, SimParams, SimResult, cross_track_errors, simulate
-from clearnav.sim.state import RobotState, SimTrace, VelocityCommand
+from clearnav.sim.trace import SimTrace
 
 __all__ = [
     "FOOTPRINT_MODELS",

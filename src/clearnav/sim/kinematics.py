@@ -14,7 +14,7 @@ import math
 from dataclasses import dataclass
 
 from clearnav import _validate
-from clearnav.sim.state import RobotState, VelocityCommand
+from clearnav.robot.state import RobotState, VelocityCommand, wrap_angle
 
 __all__ = ["DiffDriveLimits", "step", "wrap_angle"]
 
@@ -51,16 +51,6 @@ class DiffDriveLimits:
             "max_reverse_speed_mps",
             _validate.non_negative("max_reverse_speed_mps", self.max_reverse_speed_mps),
         )
-
-
-def wrap_angle(angle_rad: float) -> float:
-    """Angle wrapped to ``(−π, π]``, radians.
-
-    >>> wrap_angle(3 * math.pi) == math.pi, wrap_angle(-math.pi) == math.pi
-    (True, True)
-    """
-    out = math.remainder(angle_rad, math.tau)  # in [−π, π]
-    return math.pi if out <= -math.pi else out
 
 
 def _clamp(value: float, low: float, high: float) -> float:

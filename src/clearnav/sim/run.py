@@ -14,21 +14,24 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from enum import Enum
-from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from clearnav import _validate
+from clearnav.control.base import Controller
 from clearnav.errors import CellBlockedError, OutOfBoundsError, ParameterError
 from clearnav.grid.clearance import ClearanceMap
 from clearnav.grid.occupancy import OccupancyGrid
-from clearnav.sim.footprint import FOOTPRINT_MODELS, ExactFootprint, FootprintModel, make_footprint
+from clearnav.robot.footprint import (
+    FOOTPRINT_MODELS,
+    ExactFootprint,
+    FootprintModel,
+    make_footprint,
+)
+from clearnav.robot.state import RobotState
 from clearnav.sim.kinematics import DiffDriveLimits, step
-from clearnav.sim.state import RobotState, SimTrace
-
-if TYPE_CHECKING:  # control depends on sim.state; importing it at run time would be circular
-    from clearnav.control.base import Controller
+from clearnav.sim.trace import SimTrace
 
 __all__ = ["SimOutcome", "SimParams", "SimResult", "cross_track_errors", "simulate"]
 

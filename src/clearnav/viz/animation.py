@@ -21,7 +21,7 @@ from clearnav._progress import Progress
 from clearnav.errors import ClearnavError, ParameterError
 from clearnav.grid.clearance import ClearanceMap
 from clearnav.grid.occupancy import OccupancyGrid
-from clearnav.sim.state import SimTrace
+from clearnav.sim.trace import SimTrace
 from clearnav.viz import figures as _figures
 
 plt = _figures.plt

@@ -1,9 +1,4 @@
-"""The robot's state, the command it takes, and the recorded trace of a run.
-
-World frame = the map frame: metres, yaw in radians counter-clockwise from +x.
-These types are shared by :mod:`clearnav.sim`, :mod:`clearnav.control` and the
-recorders (bags, animations); they hold no behaviour beyond validation.
-"""
+"""The recorded trace of a simulated run, shared by the simulator and the recorders."""
 
 from __future__ import annotations
 
@@ -13,39 +8,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from clearnav import _validate
+from clearnav.robot.state import RobotState
 
-__all__ = ["RobotState", "SimTrace", "VelocityCommand"]
-
-
-@dataclass(frozen=True, kw_only=True)
-class RobotState:
-    """Pose and body velocity of a differential-drive robot.
-
-    ``v_mps`` is the forward speed along the heading, ``omega_radps`` the yaw rate.
-    """
-
-    x_m: float
-    y_m: float
-    yaw_rad: float
-    v_mps: float = 0.0
-    omega_radps: float = 0.0
-
-    def __post_init__(self) -> None:
-        for name in ("x_m", "y_m", "yaw_rad", "v_mps", "omega_radps"):
-            object.__setattr__(self, name, _validate.finite(name, getattr(self, name)))
-
-
-@dataclass(frozen=True)
-class VelocityCommand:
-    """A ``geometry_msgs/Twist``-like command: forward speed and yaw rate."""
-
-    v_mps: float
-    omega_radps: float
-
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "v_mps", _validate.finite("v_mps", self.v_mps))
-        object.__setattr__(self, "omega_radps", _validate.finite("omega_radps", self.omega_radps))
+__all__ = ["SimTrace"]
 
 
 def _column(name: str, values: NDArray[np.float64] | NDArray[np.bool_], n: int) -> None:
