@@ -7,7 +7,7 @@ import sys
 from collections.abc import Sequence
 
 from clearnav import __version__
-from clearnav.cli import bench, demo, plan
+from clearnav.cli import bench, demo, plan, simulate
 from clearnav.cli._common import UsageError, fail
 from clearnav.errors import ClearnavError
 
@@ -21,6 +21,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     plan.register(sub)
     demo.register(sub)
+    simulate.register(sub)
     bench.register(sub)
     return parser
 

@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 import os
 import shutil
+import subprocess
 from pathlib import Path
 
 import numpy as np
@@ -25,7 +26,6 @@ from clearnav.sim.trace import SimTrace
 from clearnav.viz import figures as _figures
 
 plt = _figures.plt
-from matplotlib import animation as _mpl_animation  # noqa: E402  (after the Agg backend is chosen)
 from matplotlib.artist import Artist  # noqa: E402
 from matplotlib.axes import Axes  # noqa: E402
 from matplotlib.patches import Circle  # noqa: E402
@@ -90,6 +90,25 @@ def _map_axes(ax: Axes, grid: OccupancyGrid, clearance: ClearanceMap) -> None:
     ax.set_aspect("equal")
 
 
+def _write_gif(out: Path, images: list[NDArray[np.uint8]]) -> None:
+    from PIL import Image
+
+    frames = [Image.fromarray(img).quantize(colors=128, method=Image.Quantize.MEDIANCUT)
+              for img in images]  # fmt: skip
+    frames[0].save(out, save_all=True, append_images=frames[1:], duration=round(1000 / FPS),
+                   loop=0, optimize=True)  # fmt: skip
+
+
+def _write_mp4(out: Path, images: list[NDArray[np.uint8]], ffmpeg: str) -> None:
+    h, w = images[0].shape[:2]
+    even_h, even_w = h - h % 2, w - w % 2  # yuv420p wants even sizes
+    cmd = [ffmpeg, "-y", "-loglevel", "error", "-f", "rawvideo", "-pix_fmt", "rgb24",
+           "-s", f"{even_w}x{even_h}", "-r", str(FPS), "-i", "-", "-an", "-vcodec", "libx264",
+           "-pix_fmt", "yuv420p", str(out)]  # fmt: skip
+    data = b"".join(np.ascontiguousarray(img[:even_h, :even_w]).tobytes() for img in images)
+    subprocess.run(cmd, input=data, check=True, capture_output=True, timeout=300)
+
+
 def animate_run(
     grid: OccupancyGrid,
     clearance: ClearanceMap,
@@ -137,6 +156,11 @@ def animate_run(
                       edgecolor="white", linewidth=1.2, zorder=5)  # fmt: skip
         ax.add_patch(body)
         (heading,) = ax.plot([], [], color="white", linewidth=1.5, zorder=6)
+        # A fixed-size ring keeps the robot visible on large maps, where the true-size
+        # footprint may be only a few pixels across.
+        (halo,) = ax.plot([], [], marker="o", markersize=16, markerfacecolor="none",
+                          markeredgecolor="#d55e00", markeredgewidth=2.0, linestyle="none",
+                          label="robot", zorder=6)  # fmt: skip
         (carrot,) = ax.plot([], [], marker="x", color="#f0e442", markersize=9, linestyle="none",
                             markeredgewidth=2, label="lookahead", zorder=6)  # fmt: skip
         stamp = ax.text(0.01, 0.99, "", transform=ax.transAxes, va="top", fontsize=8,
@@ -151,26 +175,36 @@ def animate_run(
             x, y, yaw = trace.x_m[k], trace.y_m[k], trace.yaw_rad[k]
             trail.set_data(trace.x_m[: k + 1], trace.y_m[: k + 1])
             body.center = (x, y)
+            halo.set_data([x], [y])
             body.set_facecolor("#cc0000" if trace.contact[k] else "#d55e00")
             heading.set_data([x, x + radius * math.cos(yaw)], [y, y + radius * math.sin(yaw)])
             lx, ly = trace.lookahead_m[k]
             carrot.set_data([lx] if np.isfinite(lx) else [], [ly] if np.isfinite(ly) else [])
             stamp.set_text(f"t = {trace.t_s[k]:5.2f} s   v = {trace.v_mps[k]:4.2f} m/s")
             progress(i + 1, len(frames))
-            return trail, body, heading, carrot, stamp
+            return trail, body, halo, heading, carrot, stamp
 
-        anim = _mpl_animation.FuncAnimation(fig, draw, frames=len(frames), blit=False)
-        writer: _mpl_animation.AbstractMovieWriter
-        if suffix == ".gif":
-            writer = _mpl_animation.PillowWriter(fps=FPS)
-        else:
-            plt.rcParams["animation.ffmpeg_path"] = ffmpeg
-            writer = _mpl_animation.FFMpegWriter(fps=FPS, codec="libx264",
-                                                 extra_args=["-pix_fmt", "yuv420p"])  # fmt: skip
+        # Render the static layers once and blit the moving artists onto a copy of
+        # them per frame: ~20x faster than a full redraw of the map for each frame.
+        moving = (trail, body, halo, heading, carrot, stamp)
+        for artist in moving:
+            artist.set_animated(True)
+        fig.canvas.draw()
+        background = fig.canvas.copy_from_bbox(fig.bbox)  # type: ignore[attr-defined]
+        images = []
+        for i in range(len(frames)):
+            fig.canvas.restore_region(background)  # type: ignore[attr-defined]
+            for moved in draw(i):
+                ax.draw_artist(moved)
+            rgba = np.asarray(fig.canvas.buffer_rgba())  # type: ignore[attr-defined]
+            images.append(rgba[:, :, :3].copy())
+        progress.close()
         try:
-            anim.save(str(out), writer=writer, dpi=dpi)
-            progress.close()
-        except (OSError, ValueError) as exc:
+            if suffix == ".gif":
+                _write_gif(out, images)
+            else:
+                _write_mp4(out, images, str(ffmpeg))
+        except (OSError, ValueError, subprocess.SubprocessError) as exc:
             raise ClearnavError(f"cannot write animation {str(out)!r}: {exc}") from None
     finally:
         plt.close(fig)
