@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from clearnav.cli import bench_movingai, bench_paper, bench_rosmap
+from clearnav.cli import bench_controllers, bench_movingai, bench_paper, bench_rosmap
 
 
 def register(sub: Any) -> None:
@@ -17,3 +17,4 @@ def register(sub: Any) -> None:
     bench_paper.register(bench_sub)
     bench_movingai.register(bench_sub)
     bench_rosmap.register(bench_sub)
+    bench_controllers.register(bench_sub)

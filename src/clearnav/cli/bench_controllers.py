@@ -1,0 +1,123 @@
+"""``clearnav bench controllers``: planners × controllers over the scenarios, closed loop."""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import io
+import math
+from typing import Any
+
+from clearnav.bench.controllers import PLANNER_NAMES, ControllerRow, controller_table
+from clearnav.cli._common import EXIT_OK, json_safe, print_json
+from clearnav.cli.bench_paper import _names, plot_dir
+from clearnav.control import CONTROLLERS
+from clearnav.sim.trace import SimTrace
+
+
+def register(sub: Any) -> None:
+    p = sub.add_parser(
+        "controllers",
+        help="closed-loop runs: every planner × controller over the scenarios",
+        description="Plan with A* and Clearance A* at the robot's d_min, follow each plan with "
+        "every controller in the simulator, and compare outcomes, clearance and tracking.",
+    )
+    p.add_argument("--scenarios", type=_names, default=None, metavar="NAME,NAME,...")
+    p.add_argument("--planners", type=_names, default=list(PLANNER_NAMES), metavar="P,P")
+    p.add_argument("--lambda", dest="weight", type=float, default=8.0, metavar="L")
+    p.add_argument("--controllers", type=_names, default=list(CONTROLLERS), metavar="C,C,...")
+    p.add_argument("--footprint", choices=("exact", "sampled"), default="exact")
+    p.add_argument("--max-time", dest="max_time_s", type=float, default=120.0, metavar="S")
+    group = p.add_mutually_exclusive_group()
+    group.add_argument("--json", action="store_true")
+    group.add_argument("--csv", action="store_true")
+    p.add_argument("--plot", type=_path, default=None, metavar="DIR")
+    p.set_defaults(run=run)
+
+
+def _path(text: str) -> Any:
+    from pathlib import Path
+
+    return Path(text)
+
+
+def _fmt(v: float, spec: str) -> str:
+    return format(v, spec) if math.isfinite(v) else "—"
+
+
+def _text(rows: tuple[ControllerRow, ...]) -> str:
+    head = (
+        f"{'scenario':<15}{'planner':<21}{'controller':<14}{'outcome':<14}{'time s':>8}"
+        f"{'contacts':>9}{'min clr m':>10}{'margin m':>9}{'xte mean':>9}{'xte max':>8}"
+    )
+    lines = [
+        "Closed loop: plan at the robot's d_min (map edge as a wall), follow from the path's "
+        "first cell; clearance = robot centre to the nearest obstacle, margin = minus radius.",
+        head,
+        "-" * len(head),
+    ]
+    for r in rows:
+        planner = r.planner if r.weight is None else f"{r.planner} λ={r.weight:g}"
+        lines.append(
+            f"{r.scenario:<15}{planner:<21}{r.controller:<14}{r.outcome:<14}"
+            f"{_fmt(r.time_s, '.2f'):>8}{r.contacts:>9d}{_fmt(r.min_clearance_m, '.3f'):>10}"
+            f"{_fmt(r.min_margin_m, '+.3f'):>9}{_fmt(r.cross_track_mean_m, '.3f'):>9}"
+            f"{_fmt(r.cross_track_max_m, '.3f'):>8}"
+        )
+    reached = [r for r in rows if r.outcome == "reached"]
+    lines.append(f"{len(reached)} of {len(rows)} runs reached the goal; "
+                 f"{sum(r.contacts > 0 for r in rows)} had contacts.")  # fmt: skip
+    return "\n".join(lines)
+
+
+def run(args: argparse.Namespace) -> int:
+    folder = plot_dir(args.plot)
+    traces: dict[tuple[str, str, str], SimTrace] = {}
+    rows = controller_table(
+        args.scenarios,
+        planners=args.planners,
+        weight=args.weight,
+        controllers=args.controllers,
+        footprint=args.footprint,
+        max_time_s=args.max_time_s,
+        traces=traces if folder is not None else None,
+    )
+    if args.json:
+        print_json([r.as_dict() for r in rows])
+    elif args.csv:
+        out = io.StringIO()
+        records = [json_safe(r.as_dict()) for r in rows]
+        writer = csv.DictWriter(out, fieldnames=list(records[0]) if records else [],
+                                lineterminator="\n")  # fmt: skip
+        writer.writeheader()
+        writer.writerows([{k: "" if v is None else v for k, v in rec.items()} for rec in records])
+        print(out.getvalue().rstrip("\n"))
+    else:
+        print(_text(rows))
+    if folder is not None:
+        _figures(rows, traces, folder, args.weight)
+    return EXIT_OK
+
+
+def _figures(
+    rows: tuple[ControllerRow, ...],
+    traces: dict[tuple[str, str, str], SimTrace],
+    folder: Any,
+    weight: float,
+) -> None:
+    from clearnav.grid.clearance import clearance_map
+    from clearnav.maps import get_scenario
+    from clearnav.viz.runs import plot_runs
+
+    for scenario in dict.fromkeys(r.scenario for r in rows):
+        panels: dict[str, dict[str, SimTrace]] = {}
+        for (s, planner, controller), trace in traces.items():
+            if s == scenario:
+                label = planner if planner == "astar" else f"{planner} λ={weight:g}"
+                panels.setdefault(label, {})[controller] = trace
+        if not panels:
+            continue
+        grid = get_scenario(scenario).grid
+        plot_runs(grid, clearance_map(grid, border_is_obstacle=True), panels,
+                  folder / f"controllers_{scenario}.png",
+                  title=f"{scenario}: executed paths by controller")  # fmt: skip

@@ -1,0 +1,67 @@
+"""``clearnav bench controllers``: the closed-loop table, its contract and what it shows."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from clearnav.bench.controllers import controller_table
+from clearnav.cli.main import main
+from clearnav.errors import ParameterError
+
+
+def test_clearance_plans_are_followed_without_contact() -> None:
+    rows = controller_table(["corridor", "doorway"])
+    assert len(rows) == 2 * 2 * 4
+    for r in rows:
+        if r.planner == "clearance-astar":
+            assert r.outcome == "reached" and r.contacts == 0, r
+            assert r.min_margin_m > 0.0
+    # A* at d_min = radius / resolution leaves no margin: every pure-pursuit-type
+    # follower touches a wall somewhere, the regulated one stops short instead.
+    plain = [r for r in rows if r.planner == "astar"]
+    assert all(r.contacts > 0 for r in plain if r.controller != "regulated")
+    assert all(r.contacts == 0 for r in plain if r.controller == "regulated")
+
+
+def test_runs_are_deterministic() -> None:
+    a = controller_table(["shortcut"], controllers=["paper"])
+    b = controller_table(["shortcut"], controllers=["paper"])
+    assert [r.as_dict() for r in a] == [r.as_dict() for r in b]
+
+
+def test_corner_start_is_reported_not_raised() -> None:
+    rows = controller_table(["u-trap"], controllers=["paper"])
+    assert {r.outcome for r in rows} == {"start_blocked"}
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "fragment"),
+    [
+        ({"scenarios": ["nowhere"]}, "unknown scenario"),
+        ({"planners": ["rrt"]}, "planner"),
+        ({"controllers": ["mpc"]}, "controller"),
+        ({"weight": -1.0}, "weight"),
+    ],
+)
+def test_bad_arguments(kwargs: dict[str, object], fragment: str) -> None:
+    with pytest.raises(ParameterError, match=fragment):
+        controller_table(**kwargs)  # type: ignore[arg-type]
+
+
+def test_cli_json_and_plot(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    code = main(["bench", "controllers", "--scenarios", "shortcut", "--controllers",
+                 "paper,adaptive", "--json", "--plot", str(tmp_path)])  # fmt: skip
+    assert code == 0
+    rows = json.loads(capsys.readouterr().out)
+    keys = {"scenario", "planner", "lambda", "controller", "outcome", "time_s", "contacts",
+            "min_clearance_m", "cross_track_mean_m", "cross_track_max_m"}  # fmt: skip
+    assert len(rows) == 4 and keys <= rows[0].keys()
+    assert (tmp_path / "controllers_shortcut.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_cli_bad_scenario_exits_2(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["bench", "controllers", "--scenarios", "atlantis"]) == 2
+    assert "unknown scenario" in capsys.readouterr().err
