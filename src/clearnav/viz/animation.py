@@ -79,9 +79,7 @@ def _view(grid: OccupancyGrid, margin_m: float = 0.5) -> tuple[float, float, flo
     return x0, x1, y0, y1
 
 
-def _map_axes(
-    ax: Axes, grid: OccupancyGrid, clearance: ClearanceMap, *, zoom: bool = True
-) -> None:
+def _map_axes(ax: Axes, grid: OccupancyGrid, clearance: ClearanceMap, *, zoom: bool = True) -> None:
     res = grid.resolution_m
     extent = (
         grid.origin_x_m,
