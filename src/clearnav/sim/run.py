@@ -19,6 +19,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from clearnav import _validate
+from clearnav.control._path import as_path
 from clearnav.control.base import Controller
 from clearnav.errors import CellBlockedError, OutOfBoundsError, ParameterError
 from clearnav.grid.clearance import ClearanceMap
@@ -203,17 +204,6 @@ def cross_track_errors(
     return out
 
 
-def _path_array(path_world_m: ArrayLike) -> NDArray[np.float64]:
-    arr = np.asarray(path_world_m, dtype=np.float64)
-    if arr.ndim != 2 or arr.shape[1] != 2:
-        raise ParameterError(f"path_world_m must be an (N, 2) array, got shape {arr.shape}")
-    if arr.shape[0] == 0:
-        raise ParameterError("path_world_m is empty: a path needs at least one point")
-    if not np.all(np.isfinite(arr)):
-        raise ParameterError("path_world_m contains NaN or infinite values")
-    return arr
-
-
 def _check_start(
     grid: OccupancyGrid, start: RobotState, radius_m: float, exact: ExactFootprint
 ) -> None:
@@ -275,7 +265,7 @@ def simulate(
         raise ParameterError(f"params must be a SimParams, got {p!r}")
     if not isinstance(grid, OccupancyGrid):
         raise ParameterError(f"grid must be an OccupancyGrid, got {type(grid).__name__}")
-    path = _path_array(path_world_m)
+    path = as_path(path_world_m)
     exact = ExactFootprint(grid, p.robot_radius_m, clearance=clearance)
     footprint = (
         exact

@@ -9,16 +9,9 @@ import numpy as np
 
 from clearnav.bench.movingai import MovingAIReport
 from clearnav.errors import ClearnavError, ParameterError
+from clearnav.viz import figures as _figures  # selects the Agg backend, or says which extra
 
-try:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-except ImportError as exc:  # pragma: no cover - exercised only without the extra
-    raise ImportError(
-        "clearnav.viz needs matplotlib: install the extra with pip install 'clearnav[viz]'"
-    ) from exc
+plt = _figures.plt
 
 __all__ = ["plot_movingai_summary"]
 
