@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import sys
+from pathlib import Path
 from typing import Any
 
 EXIT_OK = 0
@@ -35,3 +37,18 @@ def json_safe(value: Any) -> Any:
 
 def print_json(obj: Any) -> None:
     print(json.dumps(json_safe(obj), allow_nan=False))
+
+
+def plot_dir(path: Path | None) -> Path | None:
+    """Create (if needed) and check the ``--plot`` folder; UsageError if unusable."""
+    if path is None:
+        return None
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UsageError(
+            f"--plot: cannot create plot folder {str(path)!r}: {exc.strerror}"
+        ) from None
+    if not os.access(path, os.W_OK):
+        raise UsageError(f"--plot: plot folder {str(path)!r} is not writable")
+    return path

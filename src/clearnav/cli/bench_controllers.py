@@ -9,8 +9,8 @@ import math
 from typing import Any
 
 from clearnav.bench.controllers import PLANNER_NAMES, ControllerRow, controller_table
-from clearnav.cli._common import EXIT_OK, json_safe, print_json
-from clearnav.cli.bench_paper import _names, plot_dir
+from clearnav.cli._common import EXIT_OK, json_safe, plot_dir, print_json
+from clearnav.cli.bench_paper import _names
 from clearnav.control import CONTROLLERS
 from clearnav.sim.trace import SimTrace
 

@@ -15,7 +15,7 @@ from typing import Any
 
 from clearnav._progress import Progress
 from clearnav.bench.movingai import MovingAIReport, run_movingai
-from clearnav.cli._common import EXIT_NO_PATH, EXIT_OK, UsageError, print_json
+from clearnav.cli._common import EXIT_NO_PATH, EXIT_OK, UsageError, plot_dir, print_json
 
 EXIT_MISMATCH = EXIT_NO_PATH  # exit 1: the run worked, some row disagrees
 
@@ -47,16 +47,6 @@ def register(sub: Any) -> None:
         help=f"write {PLOT_NAME} (time and expansion rate per map) into DIR",
     )
     p.set_defaults(run=run)
-
-
-def _plot_dir(path: Path) -> Path:
-    try:
-        path.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise UsageError(f"--plot folder {str(path)!r} cannot be created: {exc.strerror}") from None
-    if not path.is_dir():
-        raise UsageError(f"--plot {str(path)!r} is not a folder")
-    return path
 
 
 def report_text(report: MovingAIReport, wall_s: float) -> str:
@@ -96,7 +86,7 @@ def _report_mismatches(report: MovingAIReport) -> None:
 def run(args: argparse.Namespace) -> int:
     if args.limit is not None and args.limit <= 0:
         raise UsageError(f"--limit must be a positive integer, got {args.limit}")
-    plot_dir = None if args.plot is None else _plot_dir(args.plot)
+    folder = plot_dir(args.plot)
     progress = Progress("movingai rows")
     t0 = time.perf_counter()
     try:
@@ -108,10 +98,10 @@ def run(args: argparse.Namespace) -> int:
         print_json(report.as_dict())
     else:
         print(report_text(report, wall_s))
-    if plot_dir is not None:
+    if folder is not None:
         from clearnav.viz.movingai_summary import plot_movingai_summary
 
-        out = plot_movingai_summary(report, plot_dir / PLOT_NAME)
+        out = plot_movingai_summary(report, folder / PLOT_NAME)
         print(f"clearnav: wrote {out}", file=sys.stderr)
     _report_mismatches(report)
     return EXIT_MISMATCH if report.mismatches else EXIT_OK

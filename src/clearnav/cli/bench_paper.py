@@ -11,12 +11,11 @@ import argparse
 import csv
 import io
 import math
-import os
 from pathlib import Path
 from typing import Any
 
 from clearnav.bench.tables import BenchRow, BenchTable, paper_table, scenario_table
-from clearnav.cli._common import EXIT_OK, UsageError, json_safe, print_json
+from clearnav.cli._common import EXIT_OK, json_safe, plot_dir, print_json
 
 CSV_FIELDS = (
     "scenario",
@@ -83,19 +82,6 @@ def _floats(text: str) -> list[float]:
 
 def _names(text: str) -> list[str]:
     return [v.strip() for v in text.split(",") if v.strip()]
-
-
-def plot_dir(path: Path | None) -> Path | None:
-    """Create (if needed) and check the ``--plot`` folder; UsageError if unusable."""
-    if path is None:
-        return None
-    try:
-        path.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise UsageError(f"cannot create plot folder {str(path)!r}: {exc.strerror}") from None
-    if not os.access(path, os.W_OK):
-        raise UsageError(f"plot folder {str(path)!r} is not writable")
-    return path
 
 
 def _fmt(value: float, spec: str, signed: bool = False) -> str:
