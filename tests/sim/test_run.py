@@ -152,3 +152,11 @@ def test_bad_input() -> None:
 def test_bad_sim_params_name_the_field(field: str, value: object) -> None:
     with pytest.raises(ParameterError, match=field):
         SimParams(**{field: value})  # type: ignore[arg-type]
+
+
+def test_runs_too_long_to_record_are_refused() -> None:
+    from clearnav.sim.run import MAX_STEPS
+
+    with pytest.raises(ParameterError, match="exceeds the limit"):
+        SimParams(dt_s=1e-6, max_time_s=120.0)
+    SimParams(dt_s=0.05, max_time_s=0.05 * MAX_STEPS)  # exactly at the limit is fine

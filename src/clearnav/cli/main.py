@@ -33,6 +33,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         code: int = args.run(args)
     except (ClearnavError, UsageError) as exc:
         return fail(str(exc))
+    except MemoryError:
+        return fail("out of memory: the map (or the run) is too large for this machine")
     except KeyboardInterrupt:
         return 130
     return code

@@ -34,7 +34,10 @@ from clearnav.robot.state import RobotState
 from clearnav.sim.kinematics import DiffDriveLimits, step
 from clearnav.sim.trace import SimTrace
 
-__all__ = ["SimOutcome", "SimParams", "SimResult", "cross_track_errors", "simulate"]
+# A run records every step; this bounds its time and memory (a day at 20 Hz is 1.7 M steps).
+MAX_STEPS = 2_000_000
+
+__all__ = ["MAX_STEPS", "SimOutcome", "SimParams", "SimResult", "cross_track_errors", "simulate"]
 
 
 class SimOutcome(str, Enum):
@@ -103,6 +106,12 @@ class SimParams:
         if self.dt_s > self.max_time_s:
             raise ParameterError(
                 f"dt_s ({self.dt_s!r}) must not exceed max_time_s ({self.max_time_s!r})"
+            )
+        steps = self.max_time_s / self.dt_s
+        if steps > MAX_STEPS:
+            raise ParameterError(
+                f"max_time_s / dt_s = {steps:.3g} steps exceeds the limit of {MAX_STEPS:,}: "
+                "raise dt_s or lower max_time_s"
             )
 
 
