@@ -27,7 +27,7 @@ from clearnav.maps.scenarios import (
     scenario_names,
 )
 from clearnav.planning import clearance_astar, path_metrics
-from clearnav.robot import RobotState
+from clearnav.robot import FootprintModel, RobotState
 from clearnav.sim import SimParams, SimTrace, simulate
 
 __all__ = ["DEFAULT_RADIUS_M", "ControllerRow", "controller_table"]
@@ -89,7 +89,7 @@ def controller_table(
     planners: Sequence[str] = PLANNER_NAMES,
     weight: float = 8.0,
     controllers: Sequence[str] | None = None,
-    footprint: str = "exact",
+    footprint: FootprintModel = "exact",
     max_time_s: float = 120.0,
     traces: dict[tuple[str, str, str], SimTrace] | None = None,
 ) -> tuple[ControllerRow, ...]:
@@ -121,7 +121,7 @@ def controller_table(
         radius = s.robot_radius_m or DEFAULT_RADIUS_M
         d_min = d_min_from_radius(radius, g.resolution_m)
         cmap = clearance_map(g, border_is_obstacle=True)
-        params = SimParams(robot_radius_m=radius, footprint=footprint, max_time_s=max_time_s)  # type: ignore[arg-type]
+        params = SimParams(robot_radius_m=radius, footprint=footprint, max_time_s=max_time_s)
         for planner in planners:
             w = 0.0 if planner == "astar" else lam
             plan = clearance_astar(

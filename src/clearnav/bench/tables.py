@@ -95,7 +95,7 @@ class BenchRow:
     scenario: str
     planner: str
     weight: float | None
-    penalty: str | None
+    penalty: PenaltyMode | None
     status: str
     length: float
     length_m: float
@@ -188,7 +188,7 @@ def _row(
     *,
     planner: str,
     weight: float | None,
-    penalty: str | None,
+    penalty: PenaltyMode | None,
     time_ms: float,
     safe: float,
     base: BenchRow | None,

@@ -187,7 +187,7 @@ def write_figures(table: BenchTable, folder: Path, prefix: str) -> list[Path]:
                     s.goal_cell,
                     weight=r.weight or 0.0,
                     min_clearance=info.d_min,
-                    penalty=r.penalty or "path",  # type: ignore[arg-type]
+                    penalty=r.penalty or "path",
                     clearance=cmap,
                 )
             paths[_label(r)] = result

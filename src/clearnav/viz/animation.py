@@ -210,13 +210,13 @@ def animate_run(
         for artist in moving:
             artist.set_animated(True)
         fig.canvas.draw()
-        background = fig.canvas.copy_from_bbox(fig.bbox)  # type: ignore[attr-defined]
+        background = fig.canvas.copy_from_bbox(fig.bbox)  # type: ignore[attr-defined]  # an Agg canvas method, not on FigureCanvasBase
         images = []
         for i in range(len(frames)):
-            fig.canvas.restore_region(background)  # type: ignore[attr-defined]
+            fig.canvas.restore_region(background)  # type: ignore[attr-defined]  # an Agg canvas method, not on FigureCanvasBase
             for moved in draw(i):
                 ax.draw_artist(moved)
-            rgba = np.asarray(fig.canvas.buffer_rgba())  # type: ignore[attr-defined]
+            rgba = np.asarray(fig.canvas.buffer_rgba())  # type: ignore[attr-defined]  # an Agg canvas method, not on FigureCanvasBase
             images.append(rgba[:, :, :3].copy())
         progress.close()
         try:
