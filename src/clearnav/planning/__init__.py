@@ -18,6 +18,7 @@ from clearnav.planning.metrics import PathMetrics, path_metrics
 from clearnav.planning.result import PlanResult, PlanStatus
 from clearnav.planning.search import (
     PENALTY_MODES,
+    GridPlanner,
     PenaltyMode,
     astar,
     bfs,
@@ -42,6 +43,7 @@ __all__ = [
     "PENALTY_MODES",
     "PLANNERS",
     "Connectivity",
+    "GridPlanner",
     "HeuristicName",
     "PathMetrics",
     "PenaltyMode",

@@ -217,6 +217,7 @@ def make_result(
     started: float,
     clearance_ms: float,
     optimal: bool,
+    extra_ms: float = 0.0,
 ) -> PlanResult:
     status = _STATUS[status_code]
     if status is PlanStatus.FOUND:
@@ -224,7 +225,7 @@ def make_result(
     else:
         path = np.empty((0, 2), dtype=np.int64)
         cost = math.inf
-    time_ms = (time.perf_counter() - started) * 1e3
+    time_ms = (time.perf_counter() - started) * 1e3 + extra_ms
     length = path_length_cells(path) if status is PlanStatus.FOUND else math.inf
     path.setflags(write=False)
     world = grid.cells_to_world(path)

@@ -20,10 +20,12 @@ from __future__ import annotations
 
 import math
 import time
-from typing import Literal
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any, Literal
 
 import numpy as np
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 
 from clearnav import _validate
 from clearnav.errors import ParameterError
@@ -31,13 +33,16 @@ from clearnav.grid.clearance import ClearanceMap, Metric, clearance_map
 from clearnav.grid.occupancy import OccupancyGrid, UnknownPolicy
 from clearnav.planning import _kernels
 from clearnav.planning._prepare import (
+    Neighbourhood,
+    as_cell,
     as_grid,
+    check_budget,
     check_connectivity,
+    check_endpoint,
     flat,
     make_result,
     neighbourhood,
     pad,
-    validate_request,
 )
 from clearnav.planning.heuristics import (
     Connectivity,
@@ -50,6 +55,7 @@ from clearnav.planning.result import PlanResult
 
 __all__ = [
     "PENALTY_MODES",
+    "GridPlanner",
     "PenaltyMode",
     "astar",
     "bfs",
@@ -65,17 +71,97 @@ PENALTY_MODES: tuple[PenaltyMode, ...] = ("path", "priority")
 _EMPTY = np.empty(0, dtype=np.float64)
 
 
-def _best_first(
+Kernel = Literal["monotone", "best_first", "bfs"]
+
+
+@dataclass(frozen=True, eq=False)
+class _Prepared:
+    """Everything a search needs that depends on the map and options, not the query."""
+
+    grid: OccupancyGrid
+    planner: str
+    blocked: NDArray[np.bool_]
+    distance: NDArray[np.float64] | None
+    min_clearance: float
+    passable: NDArray[np.uint8]
+    step_mult: NDArray[np.float64]
+    prio_add: NDArray[np.float64]
+    nb: Neighbourhood
+    h_code: int
+    h_scale: float
+    g_weight: float
+    optimal: bool
+    kernel: Kernel
+    prep_ms: float
+    clearance_ms: float
+
+    def run(
+        self, start: object, goal: object, max_expansions: int | None, extra_ms: float
+    ) -> PlanResult:
+        """One query; ``extra_ms`` (the preparation, for one-shot calls) is added to time_ms."""
+        budget = check_budget(max_expansions)
+        s = as_cell("start", start)
+        t = as_cell("goal", goal)
+        check_endpoint("start", s, self.grid, self.blocked, self.distance, self.min_clearance)
+        check_endpoint("goal", t, self.grid, self.blocked, self.distance, self.min_clearance)
+        started = time.perf_counter()
+        width_p = self.grid.width + 2
+        n = self.passable.shape[0]
+        nb = self.nb
+        s_flat, t_flat = flat(s, width_p), flat(t, width_p)
+        parent = np.empty(n, dtype=np.int32)
+        if self.kernel == "bfs":
+            pos = np.full(n, _kernels.UNSEEN, dtype=np.int32)
+            status, expansions = _kernels.breadth_first_search(
+                self.passable, s_flat, t_flat, nb.offsets, nb.corner_a, nb.corner_b, budget,
+                parent, pos,
+            )  # fmt: skip
+            cost = 0.0
+        elif self.kernel == "monotone":
+            g = np.full(n, math.inf, dtype=np.float64)
+            closed = np.zeros(n, dtype=np.uint8)
+            status, expansions = _kernels.monotone_search(
+                self.passable, width_p, s_flat, t_flat, nb.offsets, nb.move_dx, nb.move_dy,
+                nb.step_len, nb.corner_a, nb.corner_b, self.h_code, budget, g, parent, closed,
+            )  # fmt: skip
+            cost = float(g[t_flat])
+        else:
+            g = np.empty(n, dtype=np.float64)
+            pos = np.full(n, _kernels.UNSEEN, dtype=np.int32)
+            status, expansions = _kernels.best_first_search(
+                self.passable, self.step_mult, self.prio_add, width_p, s_flat, t_flat,
+                nb.offsets, nb.move_dx, nb.move_dy, nb.step_len, nb.corner_a, nb.corner_b,
+                self.h_code, self.h_scale, self.g_weight, budget, g, parent, pos,
+            )  # fmt: skip
+            cost = float(g[t_flat]) if status == _kernels.STATUS_FOUND else math.inf
+        result = make_result(
+            grid=self.grid,
+            planner=self.planner,
+            status_code=status,
+            expansions=expansions,
+            parent=parent,
+            goal_flat=t_flat,
+            width_p=width_p,
+            cost=cost,
+            started=started,
+            clearance_ms=self.clearance_ms,
+            optimal=self.optimal,
+            extra_ms=extra_ms,
+        )
+        if self.kernel == "bfs" and result.found:
+            # BFS has no cost of its own: report the geometric length, as for the others.
+            return PlanResult(**{**result.__dict__, "cost": result.length_cells})
+        return result
+
+
+def _prepare(
     grid_in: OccupancyGrid | ArrayLike,
-    start: object,
-    goal: object,
     *,
     planner: str,
     connectivity: object,
     corner_cutting: bool,
     heuristic: HeuristicName | None,
     unknown: UnknownPolicy,
-    max_expansions: int | None,
     g_weight: float,
     allow_inadmissible: bool,
     clearance: ClearanceMap | None = None,
@@ -83,7 +169,9 @@ def _best_first(
     min_clearance: float = 0.0,
     penalty: PenaltyMode = "path",
     clearance_ms: float = 0.0,
-) -> PlanResult:
+    bfs: bool = False,
+) -> _Prepared:
+    started = time.perf_counter()
     grid = as_grid(grid_in)
     conn = check_connectivity(connectivity)
     h_name: HeuristicName = default_heuristic(conn) if heuristic is None else heuristic
@@ -95,24 +183,13 @@ def _best_first(
             "costs √2 < 2), so the path would not be optimal; use 'octile' or 'euclidean', "
             "or pass allow_inadmissible=True to accept a suboptimal path"
         )
+    blocked = grid.blocked(unknown)
     distance = None if clearance is None else clearance.distance_cells
-    req = validate_request(
-        grid,
-        start,
-        goal,
-        unknown=unknown,
-        max_expansions=max_expansions,
-        clearance=distance,
-        min_clearance=min_clearance,
-    )
-    blocked, s, t, budget = req.blocked, req.start, req.goal, req.budget
-
-    started = time.perf_counter()
     free = ~blocked
     step_mult = _EMPTY
     prio_add = _EMPTY
     h_scale = 1.0
-    optimal = admissible and g_weight > 0
+    optimal = (conn == 4) if bfs else (admissible and g_weight > 0)
     if distance is not None:
         if min_clearance > 0:
             free &= distance >= min_clearance
@@ -127,72 +204,42 @@ def _best_first(
             else:
                 prio_add = pad(factor, 0.0, np.float64)
                 optimal = False
-    passable = pad(free, 0, np.uint8)
-    width_p = grid.width + 2
-    nb = neighbourhood(width_p, conn, corner_cutting)
-    n = passable.shape[0]
-    s_flat, t_flat = flat(s, width_p), flat(t, width_p)
-    parent = np.empty(n, dtype=np.int32)
-    if g_weight == 1.0 and admissible and step_mult.size == 0 and prio_add.size == 0:
+    kernel: Kernel
+    if bfs:
+        kernel = "bfs"
+    elif g_weight == 1.0 and admissible and step_mult.size == 0 and prio_add.size == 0:
         # Uniform step costs with a consistent heuristic (every admissible one here
         # is): priorities never decrease, and the radix-heap kernel is faster.
-        g = np.full(n, math.inf, dtype=np.float64)
-        closed = np.zeros(n, dtype=np.uint8)
-        status, expansions = _kernels.monotone_search(
-            passable,
-            width_p,
-            s_flat,
-            t_flat,
-            nb.offsets,
-            nb.move_dx,
-            nb.move_dy,
-            nb.step_len,
-            nb.corner_a,
-            nb.corner_b,
-            h_code,
-            budget,
-            g,
-            parent,
-            closed,
-        )
+        kernel = "monotone"
     else:
-        g = np.empty(n, dtype=np.float64)
-        pos = np.full(n, _kernels.UNSEEN, dtype=np.int32)
-        status, expansions = _kernels.best_first_search(
-            passable,
-            step_mult,
-            prio_add,
-            width_p,
-            s_flat,
-            t_flat,
-            nb.offsets,
-            nb.move_dx,
-            nb.move_dy,
-            nb.step_len,
-            nb.corner_a,
-            nb.corner_b,
-            h_code,
-            h_scale,
-            g_weight,
-            budget,
-            g,
-            parent,
-            pos,
-        )
-    cost = float(g[t_flat]) if status == _kernels.STATUS_FOUND else math.inf
-    return make_result(
+        kernel = "best_first"
+    passable = pad(free, 0, np.uint8)
+    return _Prepared(
         grid=grid,
         planner=planner,
-        status_code=status,
-        expansions=expansions,
-        parent=parent,
-        goal_flat=t_flat,
-        width_p=width_p,
-        cost=cost,
-        started=started,
-        clearance_ms=clearance_ms,
+        blocked=blocked,
+        distance=distance,
+        min_clearance=min_clearance,
+        passable=passable,
+        step_mult=step_mult,
+        prio_add=prio_add,
+        nb=neighbourhood(grid.width + 2, conn, corner_cutting),
+        h_code=h_code,
+        h_scale=h_scale,
+        g_weight=g_weight,
         optimal=optimal,
+        kernel=kernel,
+        prep_ms=(time.perf_counter() - started) * 1e3,
+        clearance_ms=clearance_ms,
     )
+
+
+def _best_first(
+    start: object, goal: object, *, max_expansions: int | None, **options: Any
+) -> PlanResult:
+    """One query: prepare (``options`` from a ``_*_options`` builder), then run."""
+    prepared = _prepare(**options)
+    return prepared.run(start, goal, max_expansions, prepared.prep_ms)
 
 
 def astar(
@@ -224,17 +271,17 @@ def astar(
     [[0, 2], [1, 3], [1, 4], [2, 4], [3, 4], [4, 3], [4, 2]]
     """
     return _best_first(
-        grid,
         start,
         goal,
-        planner="astar",
-        connectivity=connectivity,
-        corner_cutting=corner_cutting,
-        heuristic=heuristic,
-        unknown=unknown,
         max_expansions=max_expansions,
-        g_weight=1.0,
-        allow_inadmissible=allow_inadmissible,
+        **_astar_options(
+            grid,
+            connectivity=connectivity,
+            corner_cutting=corner_cutting,
+            heuristic=heuristic,
+            unknown=unknown,
+            allow_inadmissible=allow_inadmissible,
+        ),
     )
 
 
@@ -254,17 +301,12 @@ def dijkstra(
     [[0, 0], [1, 0], [2, 0], [3, 1], [4, 2]]
     """
     return _best_first(
-        grid,
         start,
         goal,
-        planner="dijkstra",
-        connectivity=connectivity,
-        corner_cutting=corner_cutting,
-        heuristic="zero",
-        unknown=unknown,
         max_expansions=max_expansions,
-        g_weight=1.0,
-        allow_inadmissible=False,
+        **_dijkstra_options(
+            grid, connectivity=connectivity, corner_cutting=corner_cutting, unknown=unknown
+        ),
     )
 
 
@@ -285,20 +327,17 @@ def greedy_best_first(
     False). ``heuristic`` defaults as for :func:`astar`; ``zero`` is refused
     because it gives no direction at all.
     """
-    if heuristic == "zero":
-        raise ParameterError("heuristic 'zero' gives greedy best-first search no direction")
     return _best_first(
-        grid,
         start,
         goal,
-        planner="gbfs",
-        connectivity=connectivity,
-        corner_cutting=corner_cutting,
-        heuristic=heuristic,
-        unknown=unknown,
         max_expansions=max_expansions,
-        g_weight=0.0,
-        allow_inadmissible=True,
+        **_gbfs_options(
+            grid,
+            connectivity=connectivity,
+            corner_cutting=corner_cutting,
+            heuristic=heuristic,
+            unknown=unknown,
+        ),
     )
 
 
@@ -321,45 +360,14 @@ def bfs(
     >>> len(r.path_cells), r.cost
     (5, 4.0)
     """
-    conn = check_connectivity(connectivity)
-    req = validate_request(grid, start, goal, unknown=unknown, max_expansions=max_expansions)
-    g, blocked, s, t, budget = req.grid, req.blocked, req.start, req.goal, req.budget
-    started = time.perf_counter()
-    passable = pad(~blocked, 0, np.uint8)
-    width_p = g.width + 2
-    nb = neighbourhood(width_p, conn, corner_cutting)
-    n = passable.shape[0]
-    parent = np.empty(n, dtype=np.int32)
-    pos = np.full(n, _kernels.UNSEEN, dtype=np.int32)
-    t_flat = flat(t, width_p)
-    status, expansions = _kernels.breadth_first_search(
-        passable,
-        flat(s, width_p),
-        t_flat,
-        nb.offsets,
-        nb.corner_a,
-        nb.corner_b,
-        budget,
-        parent,
-        pos,
+    return _best_first(
+        start,
+        goal,
+        max_expansions=max_expansions,
+        **_bfs_options(
+            grid, connectivity=connectivity, corner_cutting=corner_cutting, unknown=unknown
+        ),
     )
-    result = make_result(
-        grid=g,
-        planner="bfs",
-        status_code=status,
-        expansions=expansions,
-        parent=parent,
-        goal_flat=t_flat,
-        width_p=width_p,
-        cost=0.0,
-        started=started,
-        clearance_ms=0.0,
-        optimal=conn == 4,
-    )
-    if not result.found:
-        return result
-    # BFS has no cost of its own: report the geometric length, as for the others.
-    return PlanResult(**{**result.__dict__, "cost": result.length_cells})
 
 
 def clearance_astar(
@@ -413,6 +421,41 @@ def clearance_astar(
     >>> clearance_astar(grid, (0, 1), (6, 1), weight=8).path_cells[:, 1].tolist()
     [1, 2, 2, 2, 2, 2, 1]
     """
+    return _best_first(
+        start,
+        goal,
+        max_expansions=max_expansions,
+        **_clearance_options(
+            grid,
+            weight=weight,
+            min_clearance=min_clearance,
+            penalty=penalty,
+            clearance=clearance,
+            metric=metric,
+            border_is_obstacle=border_is_obstacle,
+            connectivity=connectivity,
+            corner_cutting=corner_cutting,
+            heuristic=heuristic,
+            unknown=unknown,
+        ),
+    )
+
+
+def _clearance_options(
+    grid: OccupancyGrid | ArrayLike,
+    *,
+    weight: float = 8.0,
+    min_clearance: float = 0.0,
+    penalty: PenaltyMode = "path",
+    clearance: ClearanceMap | None = None,
+    metric: Metric = "euclidean",
+    border_is_obstacle: bool = False,
+    connectivity: Connectivity = 8,
+    corner_cutting: bool = False,
+    heuristic: HeuristicName | None = None,
+    unknown: UnknownPolicy = "obstacle",
+) -> dict[str, Any]:
+    """Validated options of :func:`clearance_astar`, its clearance map computed if needed."""
     lam = _validate.non_negative("weight", weight)
     d_min = _validate.non_negative("min_clearance", min_clearance)
     _validate.choice("penalty", penalty, PENALTY_MODES)
@@ -429,24 +472,132 @@ def clearance_astar(
         raise ParameterError(
             f"clearance must be a ClearanceMap of the grid's shape {g.shape}, got {shape}"
         )
-    return _best_first(
-        g,
-        start,
-        goal,
-        planner="clearance-astar",
-        connectivity=connectivity,
-        corner_cutting=corner_cutting,
-        heuristic=heuristic,
-        unknown=unknown,
-        max_expansions=max_expansions,
-        g_weight=1.0,
-        allow_inadmissible=False,
-        clearance=clearance,
-        weight=lam,
-        min_clearance=d_min,
-        penalty=penalty,
-        clearance_ms=clearance_ms,
-    )
+    return {
+        "grid_in": g,
+        "planner": "clearance-astar",
+        "connectivity": connectivity,
+        "corner_cutting": corner_cutting,
+        "heuristic": heuristic,
+        "unknown": unknown,
+        "g_weight": 1.0,
+        "allow_inadmissible": False,
+        "clearance": clearance,
+        "weight": lam,
+        "min_clearance": d_min,
+        "penalty": penalty,
+        "clearance_ms": clearance_ms,
+    }
+
+
+def _astar_options(
+    grid: OccupancyGrid | ArrayLike,
+    *,
+    connectivity: Connectivity = 8,
+    corner_cutting: bool = False,
+    heuristic: HeuristicName | None = None,
+    unknown: UnknownPolicy = "obstacle",
+    allow_inadmissible: bool = False,
+) -> dict[str, Any]:
+    return {"grid_in": grid, "planner": "astar", "connectivity": connectivity,
+            "corner_cutting": corner_cutting, "heuristic": heuristic, "unknown": unknown,
+            "g_weight": 1.0, "allow_inadmissible": allow_inadmissible}  # fmt: skip
+
+
+def _dijkstra_options(
+    grid: OccupancyGrid | ArrayLike,
+    *,
+    connectivity: Connectivity = 8,
+    corner_cutting: bool = False,
+    unknown: UnknownPolicy = "obstacle",
+) -> dict[str, Any]:
+    return {"grid_in": grid, "planner": "dijkstra", "connectivity": connectivity,
+            "corner_cutting": corner_cutting, "heuristic": "zero", "unknown": unknown,
+            "g_weight": 1.0, "allow_inadmissible": False}  # fmt: skip
+
+
+def _gbfs_options(
+    grid: OccupancyGrid | ArrayLike,
+    *,
+    connectivity: Connectivity = 8,
+    corner_cutting: bool = False,
+    heuristic: HeuristicName | None = None,
+    unknown: UnknownPolicy = "obstacle",
+) -> dict[str, Any]:
+    if heuristic == "zero":
+        raise ParameterError("heuristic 'zero' gives greedy best-first search no direction")
+    return {"grid_in": grid, "planner": "gbfs", "connectivity": connectivity,
+            "corner_cutting": corner_cutting, "heuristic": heuristic, "unknown": unknown,
+            "g_weight": 0.0, "allow_inadmissible": True}  # fmt: skip
+
+
+def _bfs_options(
+    grid: OccupancyGrid | ArrayLike,
+    *,
+    connectivity: Connectivity = 8,
+    corner_cutting: bool = False,
+    unknown: UnknownPolicy = "obstacle",
+) -> dict[str, Any]:
+    return {"grid_in": grid, "planner": "bfs", "connectivity": connectivity,
+            "corner_cutting": corner_cutting, "heuristic": "zero", "unknown": unknown,
+            "g_weight": 1.0, "allow_inadmissible": False, "bfs": True}  # fmt: skip
+
+
+_OPTIONS: dict[str, Callable[..., dict[str, Any]]] = {
+    "astar": _astar_options,
+    "clearance-astar": _clearance_options,
+    "dijkstra": _dijkstra_options,
+    "gbfs": _gbfs_options,
+    "bfs": _bfs_options,
+}
+
+
+class GridPlanner:
+    """Plans many queries on one map: the map-dependent work is done once.
+
+    ``GridPlanner(grid, "clearance-astar", weight=8, min_clearance=4)`` takes the
+    keyword options of the planner's function (:func:`clearance_astar`,
+    :func:`astar`, :func:`dijkstra`, :func:`greedy_best_first`, :func:`bfs`) and
+    builds the blocked mask, the clearance map and the padded cost arrays once;
+    :meth:`plan` then runs one query. Each result equals the one-shot function's,
+    with ``time_ms`` counting the query alone (``prep_ms`` holds the rest).
+
+    >>> corridor = np.zeros((5, 7), dtype=bool)
+    >>> corridor[0, :] = corridor[4, :] = True
+    >>> planner = GridPlanner(corridor, "clearance-astar", weight=8)
+    >>> planner.plan((0, 1), (6, 1)).path_cells[:, 1].tolist()
+    [1, 2, 2, 2, 2, 2, 1]
+    >>> planner.plan((0, 3), (6, 3)).path_cells[:, 1].tolist()
+    [3, 2, 2, 2, 2, 2, 3]
+    """
+
+    def __init__(
+        self, grid: OccupancyGrid | ArrayLike, planner: str = "clearance-astar", **options: Any
+    ):
+        if planner not in _OPTIONS:
+            raise ParameterError(
+                f"planner must be one of {', '.join(sorted(_OPTIONS))}; got {planner!r}"
+            )
+        try:
+            opts = _OPTIONS[planner](grid, **options)
+        except TypeError as exc:
+            raise ParameterError(f"{planner}: {exc}") from None
+        self._prepared = _prepare(**opts)
+        self.planner = planner
+
+    @property
+    def grid(self) -> OccupancyGrid:
+        return self._prepared.grid
+
+    @property
+    def prep_ms(self) -> float:
+        """Time spent building the map-dependent arrays (clearance map apart), ms."""
+        return self._prepared.prep_ms
+
+    def plan(
+        self, start: tuple[int, int], goal: tuple[int, int], *, max_expansions: int | None = None
+    ) -> PlanResult:
+        """One query; raises the same typed errors as the one-shot functions."""
+        return self._prepared.run(start, goal, max_expansions, 0.0)
 
 
 def warm_up() -> float:
