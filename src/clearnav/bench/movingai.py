@@ -26,7 +26,7 @@ from clearnav import _validate
 from clearnav.errors import MapFormatError
 from clearnav.grid.occupancy import OccupancyGrid
 from clearnav.maps.movingai import ScenarioEntry, find_map_for_scen, read_movingai_map, read_scen
-from clearnav.planning.search import astar, warm_up
+from clearnav.planning.search import GridPlanner, warm_up
 
 __all__ = [
     "MovingAIMapSummary",
@@ -326,8 +326,10 @@ def run_movingai(
     summaries: list[MovingAIMapSummary] = []
     for suite in suites:
         rows = []
+        # One planner per map: padding and masks are built once, each row times its query.
+        planner = GridPlanner(suite.grid, "astar")
         for entry in suite.entries:
-            result = astar(suite.grid, entry.start, entry.goal)
+            result = planner.plan(entry.start, entry.goal)
             length = result.length_cells if result.found else math.inf
             tolerance = entry.tolerance()
             rows.append(

@@ -32,7 +32,7 @@ from clearnav.errors import NoFreePairError, ParameterError
 from clearnav.grid.clearance import ClearanceMap, clearance_map, d_min_from_radius
 from clearnav.grid.occupancy import OccupancyGrid
 from clearnav.planning import PENALTY_MODES, PLANNERS, PenaltyMode, PlanResult, path_metrics
-from clearnav.planning.search import clearance_astar, warm_up
+from clearnav.planning.search import GridPlanner, warm_up
 
 __all__ = [
     "ComparisonToAstar",
@@ -695,29 +695,33 @@ def run_rosmap_bench(
     )
     safe_cells = (cfg.robot_radius_m + cfg.safe_margin_m) / res
     runs = cfg.runs()
-    inflated: OccupancyGrid | None = None
-    if any(name not in (REFERENCE_PLANNER, CLEARANCE_PLANNER) for name, _ in runs):
-        inflated = OccupancyGrid(
-            grid.blocked("obstacle") | (cmap.distance_cells < d_min),
-            resolution_m=res,
-            origin_x_m=grid.origin_x_m,
-            origin_y_m=grid.origin_y_m,
-            name=grid.name,
-        )
     warm_up()
 
-    def plan(name: str, lam: float | None, pair: PlanningPair) -> PlanResult:
+    # One planner per (planner, λ): the map-dependent arrays are built once.
+    planners: dict[tuple[str, float | None], GridPlanner] = {}
+    for name, lam in runs:
         if name in (REFERENCE_PLANNER, CLEARANCE_PLANNER):
-            return clearance_astar(
+            planners[(name, lam)] = GridPlanner(
                 grid,
-                pair.start,
-                pair.goal,
+                "clearance-astar",
                 weight=0.0 if lam is None else lam,
                 min_clearance=d_min,
                 penalty=cfg.penalty,
                 clearance=cmap,
             )
-        return PLANNERS[name](inflated, pair.start, pair.goal)
+        else:
+            # Planners without a clearance rule run on the grid with cells below d_min blocked.
+            inflated = OccupancyGrid(
+                grid.blocked("obstacle") | (cmap.distance_cells < d_min),
+                resolution_m=res,
+                origin_x_m=grid.origin_x_m,
+                origin_y_m=grid.origin_y_m,
+                name=grid.name,
+            )
+            planners[(name, lam)] = GridPlanner(inflated, name)
+
+    def plan(name: str, lam: float | None, pair: PlanningPair) -> PlanResult:
+        return planners[(name, lam)].plan(pair.start, pair.goal)
 
     total = len(pairs) * len(runs)
     by_run: dict[tuple[str, float | None], list[PairResult]] = {run: [] for run in runs}
