@@ -74,6 +74,16 @@ _EMPTY = np.empty(0, dtype=np.float64)
 Kernel = Literal["monotone", "best_first", "bfs"]
 
 
+class _Workspace:
+    """The per-query search arrays of a padded grid of ``n`` cells (see ``_Prepared.run``)."""
+
+    def __init__(self, n: int) -> None:
+        self.g = np.empty(n, dtype=np.float64)
+        self.parent = np.empty(n, dtype=np.int32)
+        self.pos = np.empty(n, dtype=np.int32)
+        self.closed = np.empty(n, dtype=np.uint8)
+
+
 @dataclass(frozen=True, eq=False)
 class _Prepared:
     """Everything a search needs that depends on the map and options, not the query."""
@@ -96,9 +106,18 @@ class _Prepared:
     clearance_ms: float
 
     def run(
-        self, start: object, goal: object, max_expansions: int | None, extra_ms: float
+        self,
+        start: object,
+        goal: object,
+        max_expansions: int | None,
+        extra_ms: float,
+        workspace: _Workspace | None = None,
     ) -> PlanResult:
-        """One query; ``extra_ms`` (the preparation, for one-shot calls) is added to time_ms."""
+        """One query; ``extra_ms`` (the preparation, for one-shot calls) is added to time_ms.
+
+        ``workspace`` lends the search arrays (reused between a planner's queries, so
+        their pages are not faulted in again); without one they are allocated here.
+        """
         budget = check_budget(max_expansions)
         s = as_cell("start", start)
         t = as_cell("goal", goal)
@@ -109,25 +128,30 @@ class _Prepared:
         n = self.passable.shape[0]
         nb = self.nb
         s_flat, t_flat = flat(s, width_p), flat(t, width_p)
-        parent = np.empty(n, dtype=np.int32)
+        ws = workspace if workspace is not None else _Workspace(n)
+        parent = ws.parent
         if self.kernel == "bfs":
-            pos = np.full(n, _kernels.UNSEEN, dtype=np.int32)
+            pos = ws.pos
+            pos.fill(_kernels.UNSEEN)
             status, expansions = _kernels.breadth_first_search(
                 self.passable, s_flat, t_flat, nb.offsets, nb.corner_a, nb.corner_b, budget,
                 parent, pos,
             )  # fmt: skip
             cost = 0.0
         elif self.kernel == "monotone":
-            g = np.full(n, math.inf, dtype=np.float64)
-            closed = np.zeros(n, dtype=np.uint8)
+            g = ws.g
+            g.fill(math.inf)
+            closed = ws.closed
+            closed.fill(0)
             status, expansions = _kernels.monotone_search(
                 self.passable, width_p, s_flat, t_flat, nb.offsets, nb.move_dx, nb.move_dy,
                 nb.step_len, nb.corner_a, nb.corner_b, self.h_code, budget, g, parent, closed,
             )  # fmt: skip
             cost = float(g[t_flat])
         else:
-            g = np.empty(n, dtype=np.float64)
-            pos = np.full(n, _kernels.UNSEEN, dtype=np.int32)
+            g = ws.g
+            pos = ws.pos
+            pos.fill(_kernels.UNSEEN)
             status, expansions = _kernels.best_first_search(
                 self.passable, self.step_mult, self.prio_add, width_p, s_flat, t_flat,
                 nb.offsets, nb.move_dx, nb.move_dy, nb.step_len, nb.corner_a, nb.corner_b,
@@ -582,6 +606,7 @@ class GridPlanner:
         except TypeError as exc:
             raise ParameterError(f"{planner}: {exc}") from None
         self._prepared = _prepare(**opts)
+        self._workspace = _Workspace(self._prepared.passable.shape[0])
         self.planner = planner
 
     @property
@@ -596,8 +621,12 @@ class GridPlanner:
     def plan(
         self, start: tuple[int, int], goal: tuple[int, int], *, max_expansions: int | None = None
     ) -> PlanResult:
-        """One query; raises the same typed errors as the one-shot functions."""
-        return self._prepared.run(start, goal, max_expansions, 0.0)
+        """One query; raises the same typed errors as the one-shot functions.
+
+        The planner reuses its search arrays between queries: use one planner per
+        thread.
+        """
+        return self._prepared.run(start, goal, max_expansions, 0.0, self._workspace)
 
 
 def warm_up() -> float:
