@@ -60,25 +60,6 @@ def ffmpeg_path() -> str | None:
         return shutil.which("ffmpeg")
 
 
-def _view(grid: OccupancyGrid, margin_m: float = 0.5) -> tuple[float, float, float, float]:
-    """World bounds of the known part of the map (plus a margin), metres.
-
-    SLAM maps are mostly unknown; the view is cropped to the cells that are known
-    (free or occupied), and stays square-ish so nothing is stretched.
-    """
-    known = ~grid.unknown_mask
-    ys, xs = np.nonzero(known)
-    res = grid.resolution_m
-    if xs.size == 0:
-        x0, y0 = grid.origin_x_m, grid.origin_y_m
-        return x0, x0 + grid.width * res, y0, y0 + grid.height * res
-    x0 = grid.origin_x_m + xs.min() * res - margin_m
-    x1 = grid.origin_x_m + (xs.max() + 1) * res + margin_m
-    y0 = grid.origin_y_m + ys.min() * res - margin_m
-    y1 = grid.origin_y_m + (ys.max() + 1) * res + margin_m
-    return x0, x1, y0, y1
-
-
 def _map_axes(ax: Axes, grid: OccupancyGrid, clearance: ClearanceMap, *, zoom: bool = True) -> None:
     res = grid.resolution_m
     extent = (
@@ -102,7 +83,7 @@ def _map_axes(ax: Axes, grid: OccupancyGrid, clearance: ClearanceMap, *, zoom: b
         vmax=2,
         interpolation="nearest",
     )
-    x0, x1, y0, y1 = _view(grid) if zoom else extent
+    x0, x1, y0, y1 = _figures.known_view(grid) if zoom else extent
     ax.set_xlim(x0, x1)
     ax.set_ylim(y0, y1)
     ax.set_xlabel("x (m)")

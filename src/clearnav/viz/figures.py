@@ -25,10 +25,29 @@ except ImportError as exc:  # pragma: no cover - exercised only without the extr
         "clearnav.viz needs matplotlib: install the extra with pip install 'clearnav[viz]'"
     ) from exc
 
-__all__ = ["PATH_COLOURS", "ListedColormap", "plot_plan", "plt"]
+__all__ = ["PATH_COLOURS", "ListedColormap", "known_view", "plot_plan", "plt"]
 
 # Colour-blind-safe (Okabe–Ito), readable on the viridis heat map.
 PATH_COLOURS = ("#ffffff", "#e69f00", "#56b4e9", "#009e73", "#f0e442", "#d55e00", "#cc79a7")
+
+
+def known_view(grid: OccupancyGrid, margin_m: float = 0.5) -> tuple[float, float, float, float]:
+    """World bounds of the known part of the map (plus a margin), metres.
+
+    SLAM maps are mostly unknown; the view is cropped to the cells that are known
+    (free or occupied), and stays square-ish so nothing is stretched.
+    """
+    known = ~grid.unknown_mask
+    ys, xs = np.nonzero(known)
+    res = grid.resolution_m
+    if xs.size == 0:
+        x0, y0 = grid.origin_x_m, grid.origin_y_m
+        return x0, x0 + grid.width * res, y0, y0 + grid.height * res
+    x0 = grid.origin_x_m + xs.min() * res - margin_m
+    x1 = grid.origin_x_m + (xs.max() + 1) * res + margin_m
+    y0 = grid.origin_y_m + ys.min() * res - margin_m
+    y1 = grid.origin_y_m + (ys.max() + 1) * res + margin_m
+    return x0, x1, y0, y1
 
 
 def plot_plan(
@@ -122,8 +141,15 @@ def plot_plan(
                 )
         ax.set_xlabel("x (m)")
         ax.set_ylabel("y (m)")
-        ax.set_xlim(extent[0], extent[1])
-        ax.set_ylim(extent[2], extent[3])
+        # SLAM maps are mostly unknown: show the known part (and every path).
+        x0, x1, y0, y1 = known_view(grid)
+        for result in paths.values():
+            if result.found:
+                pts = result.path_world_m
+                x0, x1 = min(x0, float(pts[:, 0].min())), max(x1, float(pts[:, 0].max()))
+                y0, y1 = min(y0, float(pts[:, 1].min())), max(y1, float(pts[:, 1].max()))
+        ax.set_xlim(max(x0, extent[0]), min(x1, extent[1]))
+        ax.set_ylim(max(y0, extent[2]), min(y1, extent[3]))
         ax.set_title(title or grid.name or "plan")
         ax.legend(
             loc="upper center",
