@@ -147,3 +147,17 @@ def test_weight_zero_is_plain_astar(
         assert c.status == a.status
         assert c.path_cells.tolist() == a.path_cells.tolist()
         assert c.expansions == a.expansions
+
+
+@given(st.integers(0, 12), st.integers(0, 12), st.sampled_from([4, 8]))
+def test_admissibility_table_against_the_empty_grid_distance(dx: int, dy: int, conn: int) -> None:
+    from clearnav.planning.heuristics import HEURISTICS, heuristic_value, is_admissible
+
+    grid = np.zeros((13, 13), dtype=bool)
+    exact = dijkstra_cost(grid, (0, 0), (dx, dy), connectivity=conn)
+    for name in HEURISTICS:
+        h = heuristic_value(name, dx, dy)
+        if is_admissible(name, conn):
+            assert h <= exact + 1e-12, (name, conn)
+    if conn == 8 and min(dx, dy) > 0:
+        assert heuristic_value("manhattan", dx, dy) > exact  # why it is refused on 8
