@@ -6,6 +6,7 @@ from clearnav.grid.clearance import (
     Metric,
     clearance_map,
     d_min_from_radius,
+    edge_clearance_map,
     euclidean_distance_transform,
 )
 from clearnav.grid.occupancy import UNKNOWN_POLICIES, OccupancyGrid, UnknownPolicy
@@ -19,5 +20,6 @@ __all__ = [
     "UnknownPolicy",
     "clearance_map",
     "d_min_from_radius",
+    "edge_clearance_map",
     "euclidean_distance_transform",
 ]

@@ -2,8 +2,9 @@
 
 The kernels trust their input: a C-contiguous ``(H, W)`` bool array, True on
 blocked cells, already validated by :mod:`clearnav.grid.clearance`. They return
-float64 distances in cells, measured between cell centres, 0 on blocked cells and
-``+inf`` everywhere when no cell is blocked.
+float64 distances in cells from each cell centre, 0 on blocked cells and ``+inf``
+everywhere when no cell is blocked: to the nearest blocked cell centre, or for
+:func:`euclidean_edge_distance` to the nearest point of a blocked cell's square.
 
 With ``NUMBA_DISABLE_JIT=1`` numba's decorators return the plain Python
 functions and ``prange`` is ``range``, so the same code runs (slowly) in the
@@ -21,7 +22,12 @@ import numpy as np
 from numba import njit, prange
 from numpy.typing import NDArray
 
-__all__ = ["bfs_distance", "euclidean_distance", "neighbour_offsets"]
+__all__ = [
+    "bfs_distance",
+    "euclidean_distance",
+    "euclidean_edge_distance",
+    "neighbour_offsets",
+]
 
 # Column blocks handled by one task of the column pass: 256 float64 = 2 KiB per
 # row, long enough for contiguous vector loads, and 4096 columns still give 16
@@ -32,35 +38,61 @@ _COLUMN_BLOCK = 256
 _ROW_BLOCK = 16
 
 
-@njit(cache=True, parallel=True)
-def _column_pass(blocked: NDArray[np.bool_], out: NDArray[np.float64]) -> None:
-    """Squared distance along y to the nearest blocked cell in the same column.
+@njit(cache=True)
+def _column_sweeps(blocked: NDArray[np.bool_], out: NDArray[np.float64], x0: int, x1: int) -> None:
+    """Distance in cells along y to the nearest blocked cell of each column ``x0 <= x < x1``.
 
     This is the exact 1-D transform of the 0/inf function of the first FH pass;
     for a binary input it reduces to two linear sweeps. Sweeping whole rows (over
     x inside, y outside) keeps every memory access contiguous in the ``[y, x]``
     layout, where walking one column at a time would stride by ``W``.
     """
+    H = blocked.shape[0]
+    for x in range(x0, x1):
+        out[0, x] = 0.0 if blocked[0, x] else np.inf
+    for y in range(1, H):
+        for x in range(x0, x1):
+            # inf + 1 stays inf: columns without an obstacle stay unreachable.
+            out[y, x] = 0.0 if blocked[y, x] else out[y - 1, x] + 1.0
+    for y in range(H - 2, -1, -1):
+        for x in range(x0, x1):
+            below = out[y + 1, x] + 1.0
+            if below < out[y, x]:
+                out[y, x] = below
+
+
+@njit(cache=True, parallel=True)
+def _column_pass(blocked: NDArray[np.bool_], out: NDArray[np.float64]) -> None:
+    """Squared distance along y to the nearest blocked cell centre in the same column."""
     H, W = blocked.shape
     n_blocks = (W + _COLUMN_BLOCK - 1) // _COLUMN_BLOCK
     for b in prange(n_blocks):
         x0 = b * _COLUMN_BLOCK
         x1 = min(x0 + _COLUMN_BLOCK, W)
-        for x in range(x0, x1):
-            out[0, x] = 0.0 if blocked[0, x] else np.inf
-        for y in range(1, H):
-            for x in range(x0, x1):
-                # inf + 1 stays inf: columns without an obstacle stay unreachable.
-                out[y, x] = 0.0 if blocked[y, x] else out[y - 1, x] + 1.0
-        for y in range(H - 2, -1, -1):
-            for x in range(x0, x1):
-                below = out[y + 1, x] + 1.0
-                if below < out[y, x]:
-                    out[y, x] = below
+        _column_sweeps(blocked, out, x0, x1)
         for y in range(H):
             for x in range(x0, x1):
                 d = out[y, x]
                 out[y, x] = d * d
+
+
+@njit(cache=True, parallel=True)
+def _edge_column_pass(blocked: NDArray[np.bool_], out: NDArray[np.float64]) -> None:
+    """Squared y-gap, in half cells, to the nearest blocked cell *square* in the same column.
+
+    A square ``d`` cells away along y has its near edge ``d - 1/2`` cells away, so
+    the gap is ``max(2 d - 1, 0)`` half cells: 0 on the blocked cell itself.
+    """
+    H, W = blocked.shape
+    n_blocks = (W + _COLUMN_BLOCK - 1) // _COLUMN_BLOCK
+    for b in prange(n_blocks):
+        x0 = b * _COLUMN_BLOCK
+        x1 = min(x0 + _COLUMN_BLOCK, W)
+        _column_sweeps(blocked, out, x0, x1)
+        for y in range(H):
+            for x in range(x0, x1):
+                gap = max(2.0 * out[y, x] - 1.0, 0.0)
+                out[y, x] = gap * gap
 
 
 @njit(cache=True)
@@ -128,12 +160,99 @@ def _row_pass(out: NDArray[np.float64]) -> None:
             _envelope_row(f, v, z, row)
 
 
+@njit(cache=True)
+def _edge_envelope_row(
+    g: NDArray[np.float64],
+    h: NDArray[np.float64],
+    v: NDArray[np.int32],
+    z: NDArray[np.float64],
+    out: NDArray[np.float64],
+) -> None:
+    """Distance in cells from each cell centre of one row to the nearest blocked square.
+
+    Works in half cells, where cell ``p`` spans ``[2p, 2p + 2]`` and its centre is
+    ``2p + 1``. ``g`` (length n) holds each column's squared y-gap to its nearest
+    blocked square (``inf`` where it has none). The nearest point of a square in
+    another column lies on its near vertical edge ``u = 2p``, shared by columns
+    ``p - 1`` and ``p``, so that edge carries ``h[p] = min(g[p - 1], g[p])``; a
+    square in the query's own column is ``g[q]`` away. Hence
+    ``out[q] = sqrt(min(g[q], min_p (2q + 1 - 2p)^2 + h[p])) / 2``, the lower
+    envelope of ``n + 1`` parabolas at the even points evaluated at the odd ones.
+    All squared gaps are integers, so the result is exact. ``h`` (>= n + 1), ``v``
+    (int32, >= n + 1) and ``z`` (>= n + 2) are scratch space.
+    """
+    n = g.shape[0]
+    h[0] = g[0]
+    h[n] = g[n - 1]
+    for p in range(1, n):
+        h[p] = min(g[p - 1], g[p])
+    k = -1
+    s = 0.0
+    for p in range(n + 1):
+        fp = h[p]
+        if fp == np.inf:
+            continue
+        if k < 0:
+            k = 0
+            v[0] = p
+            z[0] = -np.inf
+            continue
+        u = 2 * p
+        while True:
+            a = v[k]
+            ua = 2 * a
+            s = ((fp + u * u) - (h[a] + ua * ua)) / (2.0 * (u - ua))
+            if s <= z[k]:
+                k -= 1
+            else:
+                break
+        k += 1
+        v[k] = p
+        z[k] = s
+    if k < 0:
+        for q in range(n):
+            out[q] = np.inf
+        return
+    z[k + 1] = np.inf
+    j = 0
+    for q in range(n):
+        uq = 2 * q + 1
+        while z[j + 1] < uq:
+            j += 1
+        p = v[j]
+        du = uq - 2 * p
+        d2 = du * du + h[p]
+        if g[q] < d2:
+            d2 = g[q]
+        out[q] = 0.5 * np.sqrt(d2)
+
+
+@njit(cache=True, parallel=True)
+def _edge_row_pass(out: NDArray[np.float64]) -> None:
+    """Second pass of the edge transform, in place: squared y-gaps to distances in cells."""
+    H, W = out.shape
+    n_blocks = (H + _ROW_BLOCK - 1) // _ROW_BLOCK
+    for b in prange(n_blocks):
+        g = np.empty(W, dtype=np.float64)
+        h = np.empty(W + 1, dtype=np.float64)
+        v = np.empty(W + 1, dtype=np.int32)
+        z = np.empty(W + 2, dtype=np.float64)
+        for y in range(b * _ROW_BLOCK, min((b + 1) * _ROW_BLOCK, H)):
+            row = out[y]
+            g[:] = row
+            _edge_envelope_row(g, h, v, z, row)
+
+
 # The same passes compiled without threads: on small maps starting the thread
 # pool costs more than the work, and on a busy machine a parallel region can wait
 # a scheduler slice (milliseconds) for its second thread.
 # (Under NUMBA_DISABLE_JIT the decorated names are the plain functions already.)
 _column_pass_serial = njit(cache=True)(getattr(_column_pass, "py_func", _column_pass))
 _row_pass_serial = njit(cache=True)(getattr(_row_pass, "py_func", _row_pass))
+_edge_column_pass_serial = njit(cache=True)(
+    getattr(_edge_column_pass, "py_func", _edge_column_pass)
+)
+_edge_row_pass_serial = njit(cache=True)(getattr(_edge_row_pass, "py_func", _edge_row_pass))
 
 # Maps smaller than this many cells use the serial passes.
 PARALLEL_MIN_CELLS = 512 * 512
@@ -159,6 +278,34 @@ def euclidean_distance(blocked: NDArray[np.bool_]) -> NDArray[np.float64]:
     else:
         _column_pass_serial(blocked, out)
         _row_pass_serial(out)
+    return out
+
+
+def euclidean_edge_distance(blocked: NDArray[np.bool_]) -> NDArray[np.float64]:
+    """Exact Euclidean distance from each cell centre to the nearest blocked cell square.
+
+    The same two FH passes as :func:`euclidean_distance`, on gaps measured in half
+    cells to the squares' edges rather than between centres.
+
+    Parameters
+    ----------
+    blocked : (H, W) bool, C-contiguous
+        True on blocked cells.
+
+    Returns
+    -------
+    (H, W) float64
+        Distance in cells from each cell centre to the nearest point of a blocked
+        cell, the unit square around its centre: 0 on blocked cells, 0.5 beside one
+        along an axis, ``inf`` everywhere when no cell is blocked.
+    """
+    out = np.empty(blocked.shape, dtype=np.float64)
+    if blocked.size >= PARALLEL_MIN_CELLS:
+        _edge_column_pass(blocked, out)
+        _edge_row_pass(out)
+    else:
+        _edge_column_pass_serial(blocked, out)
+        _edge_row_pass_serial(out)
     return out
 
 

@@ -9,10 +9,14 @@ to the exact Euclidean transform (Felzenszwalb-Huttenlocher) and keeps
 
 Distances are measured between cell centres, in cells: a blocked cell has
 clearance 0 and a free cell touching it along an axis has clearance 1.
+:func:`edge_clearance_map` instead measures from each cell centre to the nearest
+point of a blocked cell's square (0.5 beside it along an axis), which is what a
+disc-shaped robot centred on the cell actually touches.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, Literal
 
@@ -30,6 +34,7 @@ __all__ = [
     "Metric",
     "clearance_map",
     "d_min_from_radius",
+    "edge_clearance_map",
     "euclidean_distance_transform",
 ]
 
@@ -56,12 +61,16 @@ class ClearanceMap:
         Cell edge length in metres per cell (> 0).
     border_is_obstacle : bool
         Whether the ring of cells just outside the map counted as obstacles.
+    to_edges : bool
+        Whether distances run to the nearest point of a blocked cell's square
+        (:func:`edge_clearance_map`) rather than to its centre.
     """
 
     distance_cells: NDArray[np.float64]
     metric: Metric = "euclidean"
     resolution_m: float = 1.0
     border_is_obstacle: bool = False
+    to_edges: bool = False
 
     def __post_init__(self) -> None:
         arr = np.asarray(self.distance_cells)
@@ -87,15 +96,16 @@ class ClearanceMap:
             arr = np.array(arr, dtype=np.float64, order="C", copy=True)
             arr.setflags(write=False)
         _validate.choice("metric", self.metric, METRICS)
-        if not isinstance(self.border_is_obstacle, bool | np.bool_):
-            raise ParameterError(
-                f"border_is_obstacle must be a bool, got {self.border_is_obstacle!r}"
-            )
+        for name in ("border_is_obstacle", "to_edges"):
+            value = getattr(self, name)
+            if not isinstance(value, bool | np.bool_):
+                raise ParameterError(f"{name} must be a bool, got {value!r}")
         object.__setattr__(self, "distance_cells", arr)
         object.__setattr__(
             self, "resolution_m", _validate.positive("resolution_m", self.resolution_m)
         )
         object.__setattr__(self, "border_is_obstacle", bool(self.border_is_obstacle))
+        object.__setattr__(self, "to_edges", bool(self.to_edges))
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -133,9 +143,10 @@ class ClearanceMap:
 
     def __repr__(self) -> str:
         h, w = self.shape
+        measure = f"{self.metric} to cell edges" if self.to_edges else self.metric
         border = ", border is obstacle" if self.border_is_obstacle else ""
         return (
-            f"ClearanceMap({w}x{h} cells, {self.metric}, {self.resolution_m:g} m/cell{border}, "
+            f"ClearanceMap({w}x{h} cells, {measure}, {self.resolution_m:g} m/cell{border}, "
             f"max finite {self.max_finite():g} cells)"
         )
 
@@ -150,6 +161,35 @@ def _blocked_array(grid: OccupancyGrid | ArrayLike, unknown: UnknownPolicy) -> N
     # kernel specialisation (and one cache entry) for every entry point.
     blocked.setflags(write=True)
     return blocked
+
+
+def _validated_blocked(
+    grid: OccupancyGrid | ArrayLike, unknown: UnknownPolicy, border_is_obstacle: bool
+) -> tuple[NDArray[np.bool_], float]:
+    """The caller's private blocked mask and the resolution in m/cell, after validation."""
+    _validate.choice("unknown", unknown, UNKNOWN_POLICIES)
+    if not isinstance(border_is_obstacle, bool | np.bool_):
+        raise ParameterError(f"border_is_obstacle must be a bool, got {border_is_obstacle!r}")
+    resolution = grid.resolution_m if isinstance(grid, OccupancyGrid) else 1.0
+    return _blocked_array(grid, unknown), resolution
+
+
+def _locked_transform(
+    transform: Callable[[NDArray[np.bool_]], NDArray[np.float64]],
+    blocked: NDArray[np.bool_],
+    border_is_obstacle: bool,
+) -> NDArray[np.float64]:
+    """``transform(blocked)`` made read-only, with the map's border as obstacle if asked."""
+    if border_is_obstacle:
+        # The ring just outside the map is the nearest possible border obstacle for
+        # every metric (for the edge distance its squares cover the map's edge), so
+        # padding by one blocked cell and cropping is exact.
+        padded = np.pad(blocked, 1, mode="constant", constant_values=True)
+        distance = np.ascontiguousarray(transform(padded)[1:-1, 1:-1])
+    else:
+        distance = transform(blocked)
+    distance.setflags(write=False)
+    return distance
 
 
 def _distance(blocked: NDArray[np.bool_], metric: Metric) -> NDArray[np.float64]:
@@ -220,25 +260,81 @@ def clearance_map(
     1.0
     """
     _validate.choice("metric", metric, METRICS)
-    _validate.choice("unknown", unknown, UNKNOWN_POLICIES)
-    if not isinstance(border_is_obstacle, bool | np.bool_):
-        raise ParameterError(f"border_is_obstacle must be a bool, got {border_is_obstacle!r}")
-    blocked = _blocked_array(grid, unknown)
-    resolution = grid.resolution_m if isinstance(grid, OccupancyGrid) else 1.0
-    if border_is_obstacle:
-        # The ring just outside the map is the nearest possible border obstacle for
-        # every metric, so padding by one blocked cell and cropping is exact.
-        padded = np.pad(blocked, 1, mode="constant", constant_values=True)
-        distance = _distance(padded, metric)[1:-1, 1:-1]
-        distance = np.ascontiguousarray(distance)
-    else:
-        distance = _distance(blocked, metric)
-    distance.setflags(write=False)
+    blocked, resolution = _validated_blocked(grid, unknown, border_is_obstacle)
+    distance = _locked_transform(lambda b: _distance(b, metric), blocked, border_is_obstacle)
     return ClearanceMap(
         distance,
         metric=metric,
         resolution_m=resolution,
         border_is_obstacle=bool(border_is_obstacle),
+    )
+
+
+def edge_clearance_map(
+    grid: OccupancyGrid | ArrayLike,
+    *,
+    unknown: UnknownPolicy = "obstacle",
+    border_is_obstacle: bool = False,
+) -> ClearanceMap:
+    """Distance from every cell centre to the nearest point of a blocked cell's square.
+
+    Cell ``(x, y)`` is the closed unit square centred on ``(x, y)``. A disc of
+    radius ``R`` cells centred on a cell touches no blocked square when the cell's
+    edge clearance is at least ``R``; and a disc sliding between two 8-adjacent
+    cells with edge clearance >= ``R`` stays clear when, for a diagonal step, the
+    two cells beside the step have it too. The centre-to-centre
+    :func:`clearance_map` overstates this by between 0.5 and sqrt(2)/2 cells.
+
+    Parameters
+    ----------
+    grid : OccupancyGrid or (H, W) bool array
+        The map, as for :func:`clearance_map`.
+    unknown : {"obstacle", "free"}
+        How unknown cells of an :class:`OccupancyGrid` count. No effect on a
+        plain array.
+    border_is_obstacle : bool
+        If True, everything outside the map counts as obstacle, so a cell at
+        ``x = 0`` has edge clearance at most 0.5.
+
+    Returns
+    -------
+    ClearanceMap
+        ``to_edges`` is True and ``metric`` is ``"euclidean"``; ``distance_cells``
+        is (H, W) float64 in cells, read-only and exact: 0 on blocked cells, 0.5
+        beside one along an axis, ``inf`` everywhere when no cell is blocked (and
+        the border is not an obstacle).
+
+    Raises
+    ------
+    MapError
+        The array is not 2-D, is empty, contains NaN/inf or is not numeric.
+    ParameterError
+        ``unknown`` or ``border_is_obstacle`` is not a valid choice.
+
+    Examples
+    --------
+    >>> blocked = np.zeros((5, 5), dtype=bool)
+    >>> blocked[2, 2] = True
+    >>> cmap = edge_clearance_map(blocked)
+    >>> cmap.distance_cells.round(4)
+    array([[2.1213, 1.5811, 1.5   , 1.5811, 2.1213],
+           [1.5811, 0.7071, 0.5   , 0.7071, 1.5811],
+           [1.5   , 0.5   , 0.    , 0.5   , 1.5   ],
+           [1.5811, 0.7071, 0.5   , 0.7071, 1.5811],
+           [2.1213, 1.5811, 1.5   , 1.5811, 2.1213]])
+    >>> edge_clearance_map(blocked, border_is_obstacle=True).at(0, 2)
+    0.5
+    """
+    blocked, resolution = _validated_blocked(grid, unknown, border_is_obstacle)
+    distance = _locked_transform(
+        _distance_kernels.euclidean_edge_distance, blocked, border_is_obstacle
+    )
+    return ClearanceMap(
+        distance,
+        metric="euclidean",
+        resolution_m=resolution,
+        border_is_obstacle=bool(border_is_obstacle),
+        to_edges=True,
     )
 
 
