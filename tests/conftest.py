@@ -1,8 +1,7 @@
-"""Shared fixtures: where the third-party test data lives.
+"""Shared fixtures: the Hypothesis profile and the third-party test data.
 
-The real data (MovingAI benchmarks, ROS map_server maps) is not part of the
-project: tests read it from ``$CLEARNAV_SHARED_DATA`` or ``../shared/data`` next
-to the checkout, and skip with a reason when it is absent.
+The data fixtures skip with a reason when the data is absent (see
+:mod:`tests.support.data`).
 """
 
 from __future__ import annotations
@@ -13,22 +12,11 @@ from pathlib import Path
 import pytest
 from hypothesis import settings
 
+from tests.support.data import shared_data_dir
+
 # No deadline: the first example of a test pays numba's cache load.
 settings.register_profile("clearnav", max_examples=150, deadline=None)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "clearnav"))
-
-REPO_ROOT = Path(__file__).resolve().parents[1]
-
-
-def shared_data_dir() -> Path | None:
-    """The shared data folder, or None when this clone has none."""
-    env = os.environ.get("CLEARNAV_SHARED_DATA")
-    candidates = [Path(env)] if env else []
-    candidates.append(REPO_ROOT.parent / "shared" / "data")
-    for path in candidates:
-        if path.is_dir():
-            return path
-    return None
 
 
 @pytest.fixture(scope="session")

@@ -23,9 +23,8 @@ from clearnav.grid import (
     euclidean_distance_transform,
 )
 from clearnav.grid import clearance as clearance_module
-
-from .oracles import bfs_steps, border_distance
-from .strategies import blocked_grids
+from tests.support.oracles import bfs_obstacle_steps, border_distance
+from tests.support.strategies import blocked_grids
 
 # Hand-drawn map, x = column to the right, y = row downwards as printed:
 #
@@ -165,8 +164,8 @@ def test_metrics_are_ordered(blocked: NDArray[np.bool_]) -> None:
     chess = clearance_map(blocked, metric="chessboard").distance_cells
     assert np.all(chess <= euclid)
     assert np.all(euclid <= manhattan)
-    np.testing.assert_array_equal(manhattan, bfs_steps(blocked, 4))
-    np.testing.assert_array_equal(chess, bfs_steps(blocked, 8))
+    np.testing.assert_array_equal(manhattan, bfs_obstacle_steps(blocked, 4))
+    np.testing.assert_array_equal(chess, bfs_obstacle_steps(blocked, 8))
 
 
 def _overestimate_stats(blocked: NDArray[np.bool_]) -> tuple[int, int, int, float, float]:

@@ -15,9 +15,12 @@ from hypothesis import given, settings
 from numpy.typing import NDArray
 
 from clearnav.grid import _distance_kernels as kernels
-
-from .oracles import bfs_steps, brute_force_euclidean, brute_force_squared_euclidean
-from .strategies import blocked_grids
+from tests.support.oracles import (
+    bfs_obstacle_steps,
+    brute_force_euclidean,
+    brute_force_squared_euclidean,
+)
+from tests.support.strategies import blocked_grids
 
 # Compilation (or loading numba's cache) makes the first example slow.
 KERNEL_SETTINGS = settings(deadline=None, max_examples=150)
@@ -74,7 +77,7 @@ def test_bfs_equals_scipy_cdt(connectivity: int, blocked: NDArray[np.bool_]) -> 
 @given(blocked=blocked_grids(max_side=16))
 def test_bfs_equals_python_oracle(connectivity: int, blocked: NDArray[np.bool_]) -> None:
     np.testing.assert_array_equal(
-        kernels.bfs_distance(blocked, connectivity), bfs_steps(blocked, connectivity)
+        kernels.bfs_distance(blocked, connectivity), bfs_obstacle_steps(blocked, connectivity)
     )
 
 

@@ -11,8 +11,7 @@ from PIL import Image
 from clearnav.errors import MapFormatError, ParameterError
 from clearnav.grid.occupancy import OccupancyGrid
 from clearnav.maps import read_image_map, read_npy_map, write_npy_map
-
-from .helpers import write_pgm
+from tests.support.mapfiles import write_pgm
 
 
 def _asymmetric_pixels() -> np.ndarray:

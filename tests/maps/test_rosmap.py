@@ -14,8 +14,7 @@ from PIL import Image
 from clearnav.errors import MapError, MapFormatError, ParameterError
 from clearnav.grid.occupancy import OccupancyGrid
 from clearnav.maps import RosMapMetadata, read_rosmap, read_rosmap_values, write_rosmap
-
-from .helpers import decode_pgm_independently, make_rosmap, write_pgm, write_yaml
+from tests.support.mapfiles import decode_pgm_independently, make_rosmap, write_pgm, write_yaml
 
 
 def _row(tmp: Path, pixels: list[int], extra: str = "", **kw: object) -> list[int]:

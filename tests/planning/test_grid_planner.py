@@ -17,7 +17,7 @@ from clearnav.planning import (
     dijkstra,
     greedy_best_first,
 )
-from strategies import grids_with_endpoints
+from tests.support.strategies import grids_with_endpoints
 
 ONE_SHOT = {
     "astar": astar,

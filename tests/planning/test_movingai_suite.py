@@ -15,7 +15,7 @@ import pytest
 from clearnav.grid import OccupancyGrid
 from clearnav.maps import ScenarioEntry, find_map_for_scen, read_movingai_map, read_scen
 from clearnav.planning import astar
-from conftest import shared_data_dir
+from tests.support.data import shared_data_dir
 
 # Rows per test, so that pytest-xdist can share the big files between workers.
 CHUNK = 1000

@@ -18,8 +18,8 @@ from clearnav.planning import (
     dijkstra,
     greedy_best_first,
 )
-from planning.oracle import bfs_steps, dijkstra_cost, path_is_legal
-from strategies import grids_with_endpoints
+from tests.support.oracles import bfs_path_steps, dijkstra_cost, path_is_legal
+from tests.support.strategies import grids_with_endpoints
 
 
 @given(grids_with_endpoints(), st.sampled_from([4, 8]), st.booleans())
@@ -69,7 +69,7 @@ def test_bfs_takes_the_fewest_steps_and_greedy_finds_a_legal_path(
     case: tuple[np.ndarray, tuple[int, int], tuple[int, int]], conn: int
 ) -> None:
     grid, start, goal = case
-    steps = bfs_steps(grid, start, goal, conn)
+    steps = bfs_path_steps(grid, start, goal, conn)
     b = bfs(grid, start, goal, connectivity=conn)  # type: ignore[arg-type]
     g = greedy_best_first(grid, start, goal, connectivity=conn)  # type: ignore[arg-type]
     if math.isinf(steps):

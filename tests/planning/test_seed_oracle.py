@@ -15,7 +15,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from clearnav.planning import seed_clearance_astar, seed_clearance_map
-from strategies import grids_with_endpoints
+from tests.support.strategies import grids_with_endpoints
 
 ORDER = ((0, 1), (0, -1), (1, 0), (-1, 0), (1, 1), (1, -1), (-1, 1), (-1, -1))
 

@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 
 from clearnav.errors import MapError, ParameterError
 from clearnav.grid import OccupancyGrid, clearance_map
-from clearnav.sim import ExactFootprint, SampledFootprint, make_footprint
+from clearnav.robot import ExactFootprint, SampledFootprint, make_footprint
 
 
 def brute_clearance(grid: OccupancyGrid, x: float, y: float) -> float:

@@ -1,0 +1,161 @@
+"""Slow, obviously correct oracles for the compiled kernels.
+
+Two families: distance fields for the ``clearnav.grid`` kernels (every cell's
+distance to the nearest blocked cell) and reference searches for the
+``clearnav.planning`` kernels (one start, one goal). Grids are (H, W) bool
+arrays indexed ``[y, x]``, True = blocked; cells are (x, y).
+"""
+
+from __future__ import annotations
+
+import heapq
+import itertools
+import math
+from collections import deque
+from collections.abc import Callable, Iterator
+
+import numpy as np
+from numpy.typing import NDArray
+
+SQRT2 = math.sqrt(2.0)
+Cell = tuple[int, int]
+
+# --- distance fields (clearnav.grid) ---------------------------------------------------
+
+
+def brute_force_euclidean(blocked: NDArray[np.bool_]) -> NDArray[np.float64]:
+    """min over blocked cells of the centre-to-centre distance; inf if none. O(cells²)."""
+    h, w = blocked.shape
+    out = np.full((h, w), math.inf)
+    sources = [(int(x), int(y)) for y, x in zip(*np.nonzero(blocked), strict=True)]
+    for y in range(h):
+        for x in range(w):
+            for sx, sy in sources:
+                out[y, x] = min(out[y, x], math.hypot(x - sx, y - sy))
+    return out
+
+
+def brute_force_squared_euclidean(blocked: NDArray[np.bool_]) -> NDArray[np.float64]:
+    """Like :func:`brute_force_euclidean`, squared and exact in integers."""
+    h, w = blocked.shape
+    out = np.full((h, w), math.inf)
+    sources = [(int(x), int(y)) for y, x in zip(*np.nonzero(blocked), strict=True)]
+    for y in range(h):
+        for x in range(w):
+            for sx, sy in sources:
+                out[y, x] = min(out[y, x], (x - sx) ** 2 + (y - sy) ** 2)
+    return out
+
+
+def bfs_obstacle_steps(blocked: NDArray[np.bool_], connectivity: int) -> NDArray[np.float64]:
+    """Steps from each cell to the nearest blocked cell: textbook multi-source BFS with a deque.
+
+    inf where no blocked cell is reachable.
+    """
+    h, w = blocked.shape
+    steps = [(1, 0), (-1, 0), (0, 1), (0, -1)]
+    if connectivity == 8:
+        steps += [(1, 1), (1, -1), (-1, 1), (-1, -1)]
+    out = np.full((h, w), math.inf)
+    queue: deque[tuple[int, int]] = deque()
+    for y, x in zip(*np.nonzero(blocked), strict=True):
+        out[y, x] = 0.0
+        queue.append((int(x), int(y)))
+    while queue:
+        x, y = queue.popleft()
+        for dx, dy in steps:
+            nx, ny = x + dx, y + dy
+            if 0 <= nx < w and 0 <= ny < h and out[ny, nx] == math.inf:
+                out[ny, nx] = out[y, x] + 1.0
+                queue.append((nx, ny))
+    return out
+
+
+def border_distance(h: int, w: int) -> NDArray[np.float64]:
+    """Distance of each cell to the ring just outside an empty (H, W) map, any metric."""
+    ys, xs = np.mgrid[0:h, 0:w]
+    out: NDArray[np.float64] = np.minimum.reduce([xs + 1, ys + 1, w - xs, h - ys]).astype(
+        np.float64
+    )
+    return out
+
+
+# --- searches (clearnav.planning) -------------------------------------------------------
+
+
+def moves(
+    grid: np.ndarray, cell: Cell, connectivity: int, corner_cutting: bool
+) -> Iterator[tuple[Cell, float]]:
+    """Legal moves out of ``cell`` with their lengths; ``grid`` True = blocked."""
+    h, w = grid.shape
+    x, y = cell
+    for dx in (-1, 0, 1):
+        for dy in (-1, 0, 1):
+            if (dx, dy) == (0, 0) or (connectivity == 4 and dx and dy):
+                continue
+            nx, ny = x + dx, y + dy
+            if not (0 <= nx < w and 0 <= ny < h) or grid[ny, nx]:
+                continue
+            if dx and dy and not corner_cutting and (grid[y, nx] or grid[ny, x]):
+                continue
+            yield (nx, ny), (SQRT2 if dx and dy else 1.0)
+
+
+def dijkstra_cost(
+    grid: np.ndarray,
+    start: Cell,
+    goal: Cell,
+    *,
+    connectivity: int = 8,
+    corner_cutting: bool = False,
+    cell_multiplier: Callable[[Cell], float] | None = None,
+) -> float:
+    """Minimum path cost; entering cell c costs length × cell_multiplier(c)."""
+    best = {start: 0.0}
+    heap = [(0.0, start)]
+    done: set[Cell] = set()
+    while heap:
+        d, cell = heapq.heappop(heap)
+        if cell in done:
+            continue
+        if cell == goal:
+            return d
+        done.add(cell)
+        for nb, length in moves(grid, cell, connectivity, corner_cutting):
+            step = length * (cell_multiplier(nb) if cell_multiplier else 1.0)
+            if d + step < best.get(nb, math.inf):
+                best[nb] = d + step
+                heapq.heappush(heap, (d + step, nb))
+    return math.inf
+
+
+def bfs_path_steps(grid: np.ndarray, start: Cell, goal: Cell, connectivity: int = 8) -> float:
+    """Fewest steps from start to goal (no corner cutting), inf if unreachable."""
+    frontier = [start]
+    seen = {start}
+    steps = 0
+    while frontier:
+        if goal in frontier:
+            return float(steps)
+        nxt = []
+        for cell in frontier:
+            for nb, _ in moves(grid, cell, connectivity, False):
+                if nb not in seen:
+                    seen.add(nb)
+                    nxt.append(nb)
+        frontier = nxt
+        steps += 1
+    return math.inf
+
+
+def path_is_legal(
+    grid: np.ndarray, path: np.ndarray, connectivity: int = 8, corner_cutting: bool = False
+) -> bool:
+    """Every step a legal move of the given connectivity, every cell free."""
+    cells = [tuple(int(v) for v in c) for c in path]
+    if any(grid[y, x] for x, y in cells):
+        return False
+    for a, b in itertools.pairwise(cells):
+        if b not in {nb for nb, _ in moves(grid, a, connectivity, corner_cutting)}:
+            return False
+    return True
