@@ -15,6 +15,10 @@ import subprocess
 from pathlib import Path
 
 import numpy as np
+from matplotlib.artist import Artist
+from matplotlib.axes import Axes
+from matplotlib.colors import ListedColormap
+from matplotlib.patches import Circle
 from numpy.typing import NDArray
 
 from clearnav import _validate
@@ -24,11 +28,6 @@ from clearnav.grid.clearance import ClearanceMap
 from clearnav.grid.occupancy import OccupancyGrid
 from clearnav.sim.trace import SimTrace
 from clearnav.viz import figures as _figures
-
-plt = _figures.plt
-from matplotlib.artist import Artist  # noqa: E402
-from matplotlib.axes import Axes  # noqa: E402
-from matplotlib.patches import Circle  # noqa: E402
 
 __all__ = ["animate_run", "ffmpeg_path", "frame_indices", "plot_run"]
 
@@ -78,7 +77,7 @@ def _map_axes(ax: Axes, grid: OccupancyGrid, clearance: ClearanceMap, *, zoom: b
         np.ma.masked_where(layers == 0, layers),
         origin="lower",
         extent=extent,
-        cmap=_figures.ListedColormap(["#9e9e9e", "#000000"]),
+        cmap=ListedColormap(["#9e9e9e", "#000000"]),
         vmin=1,
         vmax=2,
         interpolation="nearest",
@@ -147,68 +146,67 @@ def animate_run(
     aspect = grid.height / grid.width
     dpi = 80
     width_in = max_pixels / dpi if aspect <= 1 else max_pixels / dpi / aspect
-    fig, ax = plt.subplots(figsize=(width_in, max(2.5, width_in * aspect + 0.6)), dpi=dpi)
+    fig, canvas = _figures.agg_figure((width_in, max(2.5, width_in * aspect + 0.6)), dpi)
+    ax = fig.subplots()
+    _map_axes(ax, grid, clearance)
+    path = trace.path_world_m
+    ax.plot(path[:, 0], path[:, 1], color="white", linewidth=1.5, linestyle="--", label="plan")
+    (trail,) = ax.plot([], [], color="#e69f00", linewidth=2.0, label="executed")
+    body = Circle((trace.x_m[0], trace.y_m[0]), radius, facecolor="#d55e00", alpha=0.55,
+                  edgecolor="white", linewidth=1.2, zorder=5)  # fmt: skip
+    ax.add_patch(body)
+    (heading,) = ax.plot([], [], color="white", linewidth=1.5, zorder=6)
+    # A fixed-size ring keeps the robot visible on large maps, where the true-size
+    # footprint may be only a few pixels across.
+    (halo,) = ax.plot([], [], marker="o", markersize=16, markerfacecolor="none",
+                      markeredgecolor="#d55e00", markeredgewidth=2.0, linestyle="none",
+                      label="robot", zorder=6)  # fmt: skip
+    (carrot,) = ax.plot([], [], marker="x", color="#f0e442", markersize=9, linestyle="none",
+                        markeredgewidth=2, label="lookahead", zorder=6)  # fmt: skip
+    stamp = ax.text(0.01, 0.99, "", transform=ax.transAxes, va="top", fontsize=8,
+                    color="white", bbox={"facecolor": "black", "alpha": 0.5, "pad": 2})  # fmt: skip
+    ax.legend(loc="lower right", fontsize=7, framealpha=0.7)
+    ax.set_title(title, fontsize=9)
+    fig.tight_layout()
+    progress = Progress(f"{out.name} frames")
+
+    def draw(i: int) -> tuple[Artist, ...]:
+        k = int(frames[i])
+        x, y, yaw = trace.x_m[k], trace.y_m[k], trace.yaw_rad[k]
+        trail.set_data(trace.x_m[: k + 1], trace.y_m[: k + 1])
+        body.center = (x, y)
+        halo.set_data([x], [y])
+        body.set_facecolor("#cc0000" if trace.contact[k] else "#d55e00")
+        heading.set_data([x, x + radius * math.cos(yaw)], [y, y + radius * math.sin(yaw)])
+        lx, ly = trace.lookahead_m[k]
+        carrot.set_data([lx] if np.isfinite(lx) else [], [ly] if np.isfinite(ly) else [])
+        stamp.set_text(f"t = {trace.t_s[k]:5.2f} s   v = {trace.v_mps[k]:4.2f} m/s")
+        progress(i + 1, len(frames))
+        return trail, body, halo, heading, carrot, stamp
+
+    # Render the static layers once and blit the moving artists onto a copy of
+    # them per frame: ~20x faster than a full redraw of the map for each frame.
+    moving = (trail, body, halo, heading, carrot, stamp)
+    for artist in moving:
+        artist.set_animated(True)
+    # backend_agg is not annotated: its blitting methods are untyped calls for mypy.
+    canvas.draw()  # type: ignore[no-untyped-call]
+    background = canvas.copy_from_bbox(fig.bbox)  # type: ignore[no-untyped-call]
+    images = []
+    for i in range(len(frames)):
+        canvas.restore_region(background)  # type: ignore[no-untyped-call]
+        for moved in draw(i):
+            ax.draw_artist(moved)
+        rgba = np.asarray(canvas.buffer_rgba())  # type: ignore[no-untyped-call]
+        images.append(rgba[:, :, :3].copy())
+    progress.close()
     try:
-        _map_axes(ax, grid, clearance)
-        path = trace.path_world_m
-        ax.plot(path[:, 0], path[:, 1], color="white", linewidth=1.5, linestyle="--", label="plan")
-        (trail,) = ax.plot([], [], color="#e69f00", linewidth=2.0, label="executed")
-        body = Circle((trace.x_m[0], trace.y_m[0]), radius, facecolor="#d55e00", alpha=0.55,
-                      edgecolor="white", linewidth=1.2, zorder=5)  # fmt: skip
-        ax.add_patch(body)
-        (heading,) = ax.plot([], [], color="white", linewidth=1.5, zorder=6)
-        # A fixed-size ring keeps the robot visible on large maps, where the true-size
-        # footprint may be only a few pixels across.
-        (halo,) = ax.plot([], [], marker="o", markersize=16, markerfacecolor="none",
-                          markeredgecolor="#d55e00", markeredgewidth=2.0, linestyle="none",
-                          label="robot", zorder=6)  # fmt: skip
-        (carrot,) = ax.plot([], [], marker="x", color="#f0e442", markersize=9, linestyle="none",
-                            markeredgewidth=2, label="lookahead", zorder=6)  # fmt: skip
-        stamp = ax.text(0.01, 0.99, "", transform=ax.transAxes, va="top", fontsize=8,
-                        color="white", bbox={"facecolor": "black", "alpha": 0.5, "pad": 2})  # fmt: skip
-        ax.legend(loc="lower right", fontsize=7, framealpha=0.7)
-        ax.set_title(title, fontsize=9)
-        fig.tight_layout()
-        progress = Progress(f"{out.name} frames")
-
-        def draw(i: int) -> tuple[Artist, ...]:
-            k = int(frames[i])
-            x, y, yaw = trace.x_m[k], trace.y_m[k], trace.yaw_rad[k]
-            trail.set_data(trace.x_m[: k + 1], trace.y_m[: k + 1])
-            body.center = (x, y)
-            halo.set_data([x], [y])
-            body.set_facecolor("#cc0000" if trace.contact[k] else "#d55e00")
-            heading.set_data([x, x + radius * math.cos(yaw)], [y, y + radius * math.sin(yaw)])
-            lx, ly = trace.lookahead_m[k]
-            carrot.set_data([lx] if np.isfinite(lx) else [], [ly] if np.isfinite(ly) else [])
-            stamp.set_text(f"t = {trace.t_s[k]:5.2f} s   v = {trace.v_mps[k]:4.2f} m/s")
-            progress(i + 1, len(frames))
-            return trail, body, halo, heading, carrot, stamp
-
-        # Render the static layers once and blit the moving artists onto a copy of
-        # them per frame: ~20x faster than a full redraw of the map for each frame.
-        moving = (trail, body, halo, heading, carrot, stamp)
-        for artist in moving:
-            artist.set_animated(True)
-        fig.canvas.draw()
-        background = fig.canvas.copy_from_bbox(fig.bbox)  # type: ignore[attr-defined]  # an Agg canvas method, not on FigureCanvasBase
-        images = []
-        for i in range(len(frames)):
-            fig.canvas.restore_region(background)  # type: ignore[attr-defined]  # an Agg canvas method, not on FigureCanvasBase
-            for moved in draw(i):
-                ax.draw_artist(moved)
-            rgba = np.asarray(fig.canvas.buffer_rgba())  # type: ignore[attr-defined]  # an Agg canvas method, not on FigureCanvasBase
-            images.append(rgba[:, :, :3].copy())
-        progress.close()
-        try:
-            if suffix == ".gif":
-                _write_gif(out, images)
-            else:
-                _write_mp4(out, images, str(ffmpeg))
-        except (OSError, ValueError, subprocess.SubprocessError) as exc:
-            raise ClearnavError(f"cannot write animation {str(out)!r}: {exc}") from None
-    finally:
-        plt.close(fig)
+        if suffix == ".gif":
+            _write_gif(out, images)
+        else:
+            _write_mp4(out, images, str(ffmpeg))
+    except (OSError, ValueError, subprocess.SubprocessError) as exc:
+        raise ClearnavError(f"cannot write animation {str(out)!r}: {exc}") from None
     return out
 
 
@@ -231,39 +229,36 @@ def plot_run(
     if not out.parent.is_dir():
         raise ParameterError(f"plot folder {str(out.parent)!r} does not exist")
     radius = _validate.positive("robot_radius_m", robot_radius_m)
-    fig = plt.figure(figsize=(11.0, 5.6), dpi=120)
-    try:
-        grid_spec = fig.add_gridspec(2, 2, width_ratios=(1.25, 1.0))
-        ax_map = fig.add_subplot(grid_spec[:, 0])
-        ax_v = fig.add_subplot(grid_spec[0, 1])
-        ax_c = fig.add_subplot(grid_spec[1, 1], sharex=ax_v)
-        _map_axes(ax_map, grid, clearance)
-        path = trace.path_world_m
-        ax_map.plot(path[:, 0], path[:, 1], color="white", linestyle="--", linewidth=1.6,
-                    label="planned")  # fmt: skip
-        ax_map.plot(trace.x_m, trace.y_m, color="#e69f00", linewidth=2.0, label="executed")
-        hits = np.flatnonzero(trace.contact)
-        if hits.size:
-            ax_map.plot(trace.x_m[hits], trace.y_m[hits], "o", color="#cc0000", markersize=3,
-                        label="contact")  # fmt: skip
-        ax_map.add_patch(Circle((trace.x_m[-1], trace.y_m[-1]), radius, facecolor="none",
-                                edgecolor="#d55e00", linewidth=1.5))  # fmt: skip
-        ax_map.legend(loc="lower right", fontsize=8, framealpha=0.8)
-        ax_map.set_title(title or "planned vs executed path", fontsize=10)
-        ax_v.plot(trace.t_s, trace.v_mps, color="#0072b2", label="v (m/s)")
-        ax_v.plot(trace.t_s, trace.omega_radps, color="#cc79a7", label="ω (rad/s)")
-        ax_v.set_ylabel("speed")
-        ax_v.legend(fontsize=8, loc="upper right")
-        ax_v.grid(True, alpha=0.3)
-        if executed_clearance_m is not None:
-            ax_c.plot(trace.t_s, executed_clearance_m, color="#009e73", label="centre clearance")
-        ax_c.axhline(radius, color="#d55e00", linestyle=":", label="robot radius (contact)")
-        ax_c.set_xlabel("time (s)")
-        ax_c.set_ylabel("clearance (m)")
-        ax_c.legend(fontsize=8, loc="upper right")
-        ax_c.grid(True, alpha=0.3)
-        fig.tight_layout()
-        fig.savefig(out)
-    finally:
-        plt.close(fig)
+    fig, _ = _figures.agg_figure((11.0, 5.6), 120)
+    grid_spec = fig.add_gridspec(2, 2, width_ratios=(1.25, 1.0))
+    ax_map = fig.add_subplot(grid_spec[:, 0])
+    ax_v = fig.add_subplot(grid_spec[0, 1])
+    ax_c = fig.add_subplot(grid_spec[1, 1], sharex=ax_v)
+    _map_axes(ax_map, grid, clearance)
+    path = trace.path_world_m
+    ax_map.plot(path[:, 0], path[:, 1], color="white", linestyle="--", linewidth=1.6,
+                label="planned")  # fmt: skip
+    ax_map.plot(trace.x_m, trace.y_m, color="#e69f00", linewidth=2.0, label="executed")
+    hits = np.flatnonzero(trace.contact)
+    if hits.size:
+        ax_map.plot(trace.x_m[hits], trace.y_m[hits], "o", color="#cc0000", markersize=3,
+                    label="contact")  # fmt: skip
+    ax_map.add_patch(Circle((trace.x_m[-1], trace.y_m[-1]), radius, facecolor="none",
+                            edgecolor="#d55e00", linewidth=1.5))  # fmt: skip
+    ax_map.legend(loc="lower right", fontsize=8, framealpha=0.8)
+    ax_map.set_title(title or "planned vs executed path", fontsize=10)
+    ax_v.plot(trace.t_s, trace.v_mps, color="#0072b2", label="v (m/s)")
+    ax_v.plot(trace.t_s, trace.omega_radps, color="#cc79a7", label="ω (rad/s)")
+    ax_v.set_ylabel("speed")
+    ax_v.legend(fontsize=8, loc="upper right")
+    ax_v.grid(True, alpha=0.3)
+    if executed_clearance_m is not None:
+        ax_c.plot(trace.t_s, executed_clearance_m, color="#009e73", label="centre clearance")
+    ax_c.axhline(radius, color="#d55e00", linestyle=":", label="robot radius (contact)")
+    ax_c.set_xlabel("time (s)")
+    ax_c.set_ylabel("clearance (m)")
+    ax_c.legend(fontsize=8, loc="upper right")
+    ax_c.grid(True, alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(out)
     return out

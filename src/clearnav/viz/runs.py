@@ -15,8 +15,6 @@ from clearnav.sim.trace import SimTrace
 from clearnav.viz import figures as _figures
 from clearnav.viz.animation import _map_axes
 
-plt = _figures.plt
-
 __all__ = ["plot_runs"]
 
 
@@ -40,26 +38,23 @@ def plot_runs(
         raise ParameterError("nothing to plot: no runs")
     n = len(panels)
     aspect = grid.height / grid.width
-    fig, axes = plt.subplots(1, n, figsize=(5.6 * n, max(3.0, 5.0 * aspect) + 0.8), dpi=120,
-                             squeeze=False)  # fmt: skip
-    try:
-        for ax, (planner, runs) in zip(axes[0], panels.items(), strict=True):
-            _map_axes(ax, grid, clearance)
-            plan = next(iter(runs.values())).path_world_m if runs else np.empty((0, 2))
-            ax.plot(plan[:, 0], plan[:, 1], color="white", linestyle="--", linewidth=1.4,
-                    label="plan")  # fmt: skip
-            for k, (name, trace) in enumerate(runs.items()):
-                colour = _figures.PATH_COLOURS[1 + k % (len(_figures.PATH_COLOURS) - 1)]
-                ax.plot(trace.x_m, trace.y_m, color=colour, linewidth=1.6, label=name)
-                hit = np.flatnonzero(trace.contact)
-                if hit.size:
-                    ax.plot(trace.x_m[hit], trace.y_m[hit], "o", color="#cc0000", markersize=3)
-            ax.plot([], [], "o", color="#cc0000", markersize=3, label="contact")
-            ax.set_title(planner, fontsize=10)
-            ax.legend(loc="lower right", fontsize=7, framealpha=0.8)
-        fig.suptitle(title)
-        fig.tight_layout()
-        fig.savefig(out, bbox_inches="tight")
-    finally:
-        plt.close(fig)
+    fig, _ = _figures.agg_figure((5.6 * n, max(3.0, 5.0 * aspect) + 0.8), 120)
+    axes = fig.subplots(1, n, squeeze=False)
+    for ax, (planner, runs) in zip(axes[0], panels.items(), strict=True):
+        _map_axes(ax, grid, clearance)
+        plan = next(iter(runs.values())).path_world_m if runs else np.empty((0, 2))
+        ax.plot(plan[:, 0], plan[:, 1], color="white", linestyle="--", linewidth=1.4,
+                label="plan")  # fmt: skip
+        for k, (name, trace) in enumerate(runs.items()):
+            colour = _figures.PATH_COLOURS[1 + k % (len(_figures.PATH_COLOURS) - 1)]
+            ax.plot(trace.x_m, trace.y_m, color=colour, linewidth=1.6, label=name)
+            hit = np.flatnonzero(trace.contact)
+            if hit.size:
+                ax.plot(trace.x_m[hit], trace.y_m[hit], "o", color="#cc0000", markersize=3)
+        ax.plot([], [], "o", color="#cc0000", markersize=3, label="contact")
+        ax.set_title(planner, fontsize=10)
+        ax.legend(loc="lower right", fontsize=7, framealpha=0.8)
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(out, bbox_inches="tight")
     return out
