@@ -10,20 +10,23 @@ import pytest
 from clearnav.bench.controllers import controller_table
 from clearnav.cli.main import main
 from clearnav.errors import ParameterError
+from clearnav.grid import ClearanceParams
 
 
 def test_clearance_plans_are_followed_without_contact() -> None:
     rows = controller_table(["corridor", "doorway"])
     assert len(rows) == 2 * 2 * 4
+    # Every planner keeps the robot's disc plus the safety margin clear of obstacle
+    # edges, so A* plans are as legal for the robot as Clearance A*'s.
     for r in rows:
-        if r.planner == "clearance-astar":
-            assert r.outcome == "reached" and r.contacts == 0, r
-            assert r.min_margin_m > 0.0
-    # A* at d_min = radius / resolution leaves no margin: every pure-pursuit-type
-    # follower touches a wall somewhere, the regulated one stops short instead.
-    plain = [r for r in rows if r.planner == "astar"]
-    assert all(r.contacts > 0 for r in plain if r.controller != "regulated")
-    assert all(r.contacts == 0 for r in plain if r.controller == "regulated")
+        assert r.outcome == "reached" and r.contacts == 0, r
+        assert r.min_margin_m > 0.0
+    # Without the safety margin A*'s shortest paths graze the floor at corners, which
+    # the controllers cut: contacts (or, for the regulated one, a stop short).
+    bare = controller_table(["corridor"], planners=["astar"],
+                            clearance=ClearanceParams(safety_margin_m=0.0))  # fmt: skip
+    assert all(r.contacts > 0 for r in bare if r.controller != "regulated")
+    assert all(r.contacts == 0 for r in bare if r.controller == "regulated")
 
 
 def test_runs_are_deterministic() -> None:

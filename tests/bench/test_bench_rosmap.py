@@ -15,16 +15,12 @@ import numpy as np
 import pytest
 from scipy import ndimage
 
-from clearnav.bench.rosmap import (
-    NoFreePairError,
-    RosmapBenchConfig,
-    label_components,
-    run_rosmap_bench,
-    sample_pairs,
-)
+from clearnav.bench.pairs import sample_pairs
+from clearnav.bench.rosmap import NoFreePairError, RosmapBenchConfig, run_rosmap_bench
 from clearnav.cli.main import main
 from clearnav.errors import ParameterError
-from clearnav.grid import OccupancyGrid, clearance_map
+from clearnav.grid import ClearanceParams, NavigationMap, OccupancyGrid
+from clearnav.grid.components import label_components
 from clearnav.maps import read_rosmap, write_rosmap
 from clearnav.planning import astar
 
@@ -139,9 +135,10 @@ def test_pairs_are_connected_far_apart_and_where_the_robot_fits() -> None:
     occupied[:, [0, -1, 40]] = True
     occupied[14:17, 40] = False
     grid = OccupancyGrid(occupied, resolution_m=0.1)
-    cmap = clearance_map(grid)
+    nav = NavigationMap.build(grid, ClearanceParams(d_min=2.5))
+    cmap = nav.clearance
     assert cmap.at(40, 15) == 2.0
-    pairs = sample_pairs(grid, cmap, count=40, seed=3, min_distance_m=2.0, d_min=2.5)
+    pairs = sample_pairs(nav, count=40, seed=3, min_distance_m=2.0)
     assert len(pairs) == 40
     sides = set()
     for p in pairs:
@@ -326,6 +323,11 @@ def test_a_map_without_obstacles_still_reports(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     grid = OccupancyGrid(np.zeros((20, 20), dtype=bool), resolution_m=0.5)
-    code, out, err = run(capsys, str(write_rosmap(grid, tmp_path / "open.yaml")), "--pairs", "4")
+    path = str(write_rosmap(grid, tmp_path / "open.yaml"))
+    # The map edge is a wall by default, so even an empty map has finite clearance.
+    code, out, err = run(capsys, path, "--pairs", "4")
+    assert code == 0, err
+    assert "paths keep on average" in out
+    code, out, err = run(capsys, path, "--pairs", "4", "--border", "open")
     assert code == 0, err
     assert "clearance cannot be compared" in out

@@ -60,9 +60,22 @@ def test_plan_json_has_the_contract_keys(capsys: pytest.CaptureFixture[str]) -> 
 
 
 def test_plan_text_output(capsys: pytest.CaptureFixture[str]) -> None:
-    assert main(["plan", "scenario:dense", "--start", "0", "0", "--goal", "30", "30"]) == 0
+    assert main(["plan", "scenario:dense", "--start", "2", "2", "--goal", "30", "31"]) == 0
     out = capsys.readouterr().out
     assert "clearance-astar λ=8 on dense" in out and "expansions" in out
+    assert "robot radius 0.2 m + margin 0.1 m = 1.5 cells to obstacle edges" in out
+
+
+def test_the_paper_corner_start_does_not_fit_the_default_robot(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    # Cell (0, 0) at 0.2 m/cell: its centre is 0.1 m from the map edge, a wall by default.
+    err = run_error(capsys, "plan", "scenario:dense", "--start", "0", "0", "--goal", "30", "30")
+    assert "start cell (0, 0)" in err and "robot radius 0.2 m" in err
+    assert "--robot-radius 0 --safety-margin 0" in err  # a point, as in the paper's benchmark
+    code, data = run_json(capsys, "plan", "scenario:dense", "--start", "0", "0", "--goal", "30",
+                          "30", "--robot-radius", "0", "--safety-margin", "0")  # fmt: skip
+    assert code == 0 and data["d_min"] == 0.0
 
 
 def test_world_coordinates_use_the_map_origin(capsys: pytest.CaptureFixture[str]) -> None:
@@ -91,7 +104,7 @@ def test_every_planner_runs(capsys: pytest.CaptureFixture[str]) -> None:
     lengths = {}
     for planner in ("astar", "dijkstra", "bfs", "gbfs", "clearance-astar"):
         code, data = run_json(
-            capsys, "plan", "scenario:dense", "--start", "0", "0", "--goal", "30", "30",
+            capsys, "plan", "scenario:dense", "--start", "2", "2", "--goal", "30", "31",
             "--planner", planner,
         )  # fmt: skip
         assert code == 0, planner
@@ -107,8 +120,9 @@ def test_robot_radius_sets_d_min(capsys: pytest.CaptureFixture[str]) -> None:
         "--robot-radius", "0.4",
     )  # fmt: skip
     assert code == 0
-    assert data["d_min"] == pytest.approx(2.0)
-    assert float(data["min_clearance"]) >= 2.0  # type: ignore[arg-type]
+    # (radius + the 0.1 m safety margin) / 0.2 m per cell, measured to obstacle edges.
+    assert data["d_min"] == pytest.approx(2.5) and data["floor_to"] == "edges"
+    assert float(data["min_clearance"]) >= 2.5 + 0.5  # type: ignore[arg-type]  # centres
 
 
 def test_no_path_exits_1(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -147,6 +161,10 @@ def test_rosmap_with_unknown_policy(tmp_path: Path, capsys: pytest.CaptureFixtur
         "0",
         "--planner",
         "astar",
+        "--robot-radius",
+        "0",
+        "--safety-margin",
+        "0",
     ]
     code, _ = run_json(capsys, *args)
     assert code == 1
@@ -158,7 +176,7 @@ def test_plot_writes_a_png(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -
     out = tmp_path / "plan.png"
     assert (
         main(
-            ["plan", "scenario:u-trap", "--start", "0", "0", "--goal", "3", "4", "--plot", str(out)]
+            ["plan", "scenario:u-trap", "--start", "1", "1", "--goal", "3", "4", "--plot", str(out)]
         )
         == 0
     )
@@ -171,20 +189,20 @@ def test_plot_writes_a_png(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -
         (["plan", "missing.yaml", "--start", "0", "0", "--goal", "1", "1"], "missing.yaml"),
         (["plan", "scenario:nope", "--start", "0", "0", "--goal", "1", "1"], "unknown scenario"),
         (["plan", "scenario:dense", "--start", "-1", "0", "--goal", "1", "1"], "outside the 60x60 map"),
-        (["plan", "scenario:dense", "--start", "0", "0", "--goal", "15", "15"], "occupied cell"),
+        (["plan", "scenario:dense", "--start", "2", "2", "--goal", "15", "15"], "occupied cell"),
         (["plan", "scenario:dense", "--start", "0.5", "0", "--goal", "1", "1"], "must be integers"),
-        (["plan", "scenario:dense", "--start", "0", "0", "--goal", "30", "30", "--lambda", "nan"], "weight"),
-        (["plan", "scenario:dense", "--start", "0", "0", "--goal", "30", "30", "--lambda", "-1"], "weight"),
-        (["plan", "scenario:dense", "--start", "0", "0", "--goal", "30", "30", "--d-min", "-2"], "min_clearance"),
-        (["plan", "scenario:dense", "--start", "0", "0", "--goal", "30", "30", "--robot-radius", "nan"], "radius"),
-        (["plan", "scenario:dense", "--start", "0", "0", "--goal", "30", "30", "--robot-radius", "-1"], "radius"),
-        (["plan", "scenario:dense", "--start", "0", "0", "--goal", "30", "30", "--d-min", "5"], "clearance"),
-        (["plan", "scenario:dense", "--start", "0", "0", "--goal", "30", "30", "--planner", "astar", "--lambda", "2"], "clearance-astar only"),
-        (["plan", "scenario:dense", "--start", "0", "0", "--goal", "30", "30", "--heuristic", "manhattan"], "overestimates"),
-        (["plan", "scenario:dense", "--start", "0", "0", "--goal", "30", "30", "--compat", "seed", "--penalty", "path"], "--penalty"),
-        (["plan", "scenario:dense", "--start", "0", "0", "--goal", "30", "30", "--compat", "seed", "--planner", "bfs"], "astar and clearance-astar"),
-        (["plan", "scenario:dense", "--start", "0", "0", "--goal", "30", "30", "--max-expansions", "0"], "max_expansions"),
-        (["plan", "scenario:dense", "--start", "0", "0", "--goal", "30", "30", "--plot", "/no/such/dir/x.png"], "does not exist"),
+        (["plan", "scenario:dense", "--start", "2", "2", "--goal", "30", "31", "--lambda", "nan"], "--lambda must be a finite number"),
+        (["plan", "scenario:dense", "--start", "2", "2", "--goal", "30", "31", "--lambda", "-1"], "--lambda must be in [0, 1e+06]"),
+        (["plan", "scenario:dense", "--start", "2", "2", "--goal", "30", "31", "--d-min", "-2"], "--d-min must be >= 0"),
+        (["plan", "scenario:dense", "--start", "2", "2", "--goal", "30", "31", "--robot-radius", "nan"], "radius"),
+        (["plan", "scenario:dense", "--start", "2", "2", "--goal", "30", "31", "--robot-radius", "-1"], "radius"),
+        (["plan", "scenario:dense", "--start", "2", "2", "--goal", "30", "31", "--d-min", "5"], "clearance"),
+        (["plan", "scenario:dense", "--start", "2", "2", "--goal", "30", "31", "--planner", "astar", "--lambda", "2"], "clearance-astar only"),
+        (["plan", "scenario:dense", "--start", "2", "2", "--goal", "30", "31", "--heuristic", "manhattan"], "overestimates"),
+        (["plan", "scenario:dense", "--start", "2", "2", "--goal", "30", "31", "--compat", "seed", "--penalty", "path"], "--penalty"),
+        (["plan", "scenario:dense", "--start", "2", "2", "--goal", "30", "31", "--compat", "seed", "--planner", "bfs"], "astar and clearance-astar"),
+        (["plan", "scenario:dense", "--start", "2", "2", "--goal", "30", "31", "--max-expansions", "0"], "--max-expansions must be >= 1"),
+        (["plan", "scenario:dense", "--start", "2", "2", "--goal", "30", "31", "--plot", "/no/such/dir/x.png"], "does not exist"),
         (["plan", "scenario:open-world", "--world", "--start", "50", "0", "--goal", "1", "1"], "outside"),
     ],
 )  # fmt: skip
@@ -204,14 +222,15 @@ def test_malformed_yaml_exits_2(tmp_path: Path, capsys: pytest.CaptureFixture[st
 
 def test_argparse_errors_exit_2(capsys: pytest.CaptureFixture[str]) -> None:
     with pytest.raises(SystemExit) as exc:
-        main(["plan", "scenario:dense", "--start", "0", "0"])
+        main(["plan", "scenario:dense", "--start", "2", "2"])
     assert exc.value.code == 2
 
 
 def test_entry_point_in_a_subprocess(tmp_path: Path) -> None:
     proc = subprocess.run(
         [str(Path(sys.executable).with_name("clearnav")), "plan", "scenario:u-trap", "--start", "0", "0",
-         "--goal", "3", "4", "--planner", "astar", "--json"],
+         "--goal", "3", "4", "--planner", "astar", "--robot-radius", "0", "--safety-margin",
+         "0", "--json"],
         capture_output=True, text=True, timeout=120, check=False,
     )  # fmt: skip
     assert proc.returncode == 0, proc.stderr

@@ -14,7 +14,7 @@ KEYS = {
     "outcome", "time_s", "length_m", "contacts", "min_clearance_m", "mean_clearance_m",
     "cross_track_mean_m", "cross_track_max_m",
 }  # fmt: skip
-OPEN_WORLD = ["scenario:open-world", "--start", "5", "5", "--goal", "95", "95", "--border-obstacle"]
+OPEN_WORLD = ["scenario:open-world", "--start", "5", "5", "--goal", "95", "95"]
 
 
 def run(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
@@ -33,7 +33,7 @@ def test_every_controller_reaches_the_goal(
     assert data.keys() >= KEYS
     assert data["outcome"] == "reached" and data["contacts"] == 0
     assert data["min_clearance_m"] > data["robot_radius_m"]
-    assert data["plan"]["status"] == "found" and data["plan"]["d_min"] == pytest.approx(1.0)
+    assert data["plan"]["status"] == "found" and data["plan"]["d_min"] == pytest.approx(1.5)
 
 
 def test_world_start_with_yaw(capsys: pytest.CaptureFixture[str]) -> None:
@@ -72,10 +72,10 @@ def test_outputs_are_written(tmp_path: Path, capsys: pytest.CaptureFixture[str])
 @pytest.mark.parametrize(
     ("extra", "fragment"),
     [
-        (["--dt", "0"], "dt_s"),
-        (["--dt", "nan"], "dt_s"),
+        (["--dt", "0"], "--dt must be in (0, 10]"),
+        (["--dt", "nan"], "--dt must be a finite number"),
         (["--robot-radius", "-0.1"], "radius"),
-        (["--max-time", "-5"], "max_time_s"),
+        (["--max-time", "-5"], "--max-time must be > 0"),
         (["--animate", "/no/such/dir/a.gif"], "does not exist"),
         (["--animate", "run.avi"], ".gif or .mp4"),
         (["--plot", "/no/such/dir/a.png"], "does not exist"),

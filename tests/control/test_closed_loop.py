@@ -1,7 +1,7 @@
 """Every controller in closed loop on the paper's Open World and the clearance scenarios.
 
-Paths come from Clearance A* (λ = 8, path penalty) with ``d_min`` from the robot
-radius, on a Euclidean clearance map whose border counts as an obstacle. The
+Paths come from Clearance A* (λ = 8, path penalty) on the navigation map of the
+robot (its disc kept clear of obstacle edges; the map border is an obstacle). The
 robot starts at the path start, facing along it; the footprint is exact.
 """
 
@@ -15,7 +15,7 @@ import pytest
 from numpy.typing import NDArray
 
 from clearnav.control import CONTROLLERS, make_controller
-from clearnav.grid import OccupancyGrid, clearance_map, d_min_from_radius
+from clearnav.grid import NavigationMap, OccupancyGrid, navigation_map
 from clearnav.maps import CLEARANCE_SCENARIOS, get_scenario
 from clearnav.planning import clearance_astar
 from clearnav.sim import RobotState, SimOutcome, SimParams, SimResult, simulate
@@ -24,26 +24,21 @@ PAPER_ROBOT_RADIUS_M = 0.2
 
 
 @cache
-def planned(name: str) -> tuple[OccupancyGrid, NDArray[np.float64], float]:
+def planned(name: str) -> tuple[NavigationMap, NDArray[np.float64]]:
     sc = get_scenario(name)
-    radius = sc.robot_radius_m or PAPER_ROBOT_RADIUS_M
-    cmap = clearance_map(sc.grid, border_is_obstacle=True)
-    d_min = d_min_from_radius(radius, sc.grid.resolution_m)
-    plan = clearance_astar(
-        sc.grid, sc.start_cell, sc.goal_cell, min_clearance=d_min, clearance=cmap
-    )
+    nav = navigation_map(sc.grid, robot_radius_m=sc.robot_radius_m or PAPER_ROBOT_RADIUS_M)
+    plan = clearance_astar(nav, sc.start_cell, sc.goal_cell)
     assert plan.found, name
-    return sc.grid, plan.path_world_m, radius
+    return nav, plan.path_world_m
 
 
 def run(name: str, controller: str) -> SimResult:
-    grid, path, radius = planned(name)
+    nav, path = planned(name)
     k = min(5, len(path) - 1)
     yaw = math.atan2(path[k, 1] - path[0, 1], path[k, 0] - path[0, 0])
-    extra = {"robot_radius_m": radius} if controller == "regulated" else {}
-    ctrl = make_controller(controller, grid=grid, **extra)
+    ctrl = make_controller(controller, world=nav)
     start = RobotState(x_m=float(path[0, 0]), y_m=float(path[0, 1]), yaw_rad=yaw)
-    return simulate(grid, path, ctrl, start, params=SimParams(robot_radius_m=radius))
+    return simulate(nav, path, ctrl, start, params=SimParams())
 
 
 @pytest.mark.parametrize("controller", list(CONTROLLERS))
@@ -69,7 +64,12 @@ def corner_runs() -> dict[str, SimResult]:
     grid = OccupancyGrid(np.zeros((130, 130), dtype=bool), resolution_m=0.05)
     start = RobotState(x_m=1.0, y_m=1.0, yaw_rad=0.0)
     return {
-        name: simulate(grid, corner_path(), make_controller(name, grid=grid), start)
+        name: simulate(
+            grid,
+            corner_path(),
+            make_controller(name, world=navigation_map(grid, robot_radius_m=0.2)),
+            start,
+        )
         for name in CONTROLLERS
     }
 

@@ -24,7 +24,7 @@ from clearnav.control import (
 )
 from clearnav.control._path import arc_lengths
 from clearnav.errors import MapError, ParameterError
-from clearnav.grid import OccupancyGrid
+from clearnav.grid import OccupancyGrid, navigation_map
 from clearnav.sim import RobotState
 
 
@@ -38,10 +38,11 @@ def symmetric_grid() -> OccupancyGrid:
 
 
 GRID = symmetric_grid()
+NAV = navigation_map(GRID, robot_radius_m=0.2)
 
 
 def build(name: str) -> Controller:
-    return make_controller(name, grid=GRID)
+    return make_controller(name, world=NAV)
 
 
 def test_registry_names() -> None:
@@ -111,7 +112,7 @@ def test_regulated_rotates_in_place_and_stops_before_a_collision() -> None:
 
 
 def test_regulated_slows_near_obstacles_and_on_approach() -> None:
-    ctrl = RegulatedPurePursuit(GRID, RegulatedParams(use_collision_detection=False))
+    ctrl = RegulatedPurePursuit(NAV, RegulatedParams(use_collision_detection=False))
     open_path = np.column_stack([np.linspace(-3.5, 3.5, 71), np.zeros(71)])
     free = ctrl.compute(RobotState(x_m=-2.0, y_m=0.0, yaw_rad=0.0), open_path)
     assert free.command.v_mps == pytest.approx(0.5)
@@ -178,7 +179,7 @@ def test_tracker_restarts_on_a_new_path_and_reset() -> None:
      (PurePursuitParams, "desired_speed_mps", -0.5), (PurePursuitParams, "goal_tolerance_m", 0.0),
      (AdaptiveParams, "min_lookahead_m", 2.0), (AdaptiveParams, "curvature_gain_m", -1.0),
      (RegulatedParams, "min_lookahead_dist_m", 1.0), (RegulatedParams, "cost_scaling_gain", 1.5),
-     (RegulatedParams, "use_rotate_to_heading", 1), (RegulatedParams, "robot_radius_m", 0.0),
+     (RegulatedParams, "use_rotate_to_heading", 1),
      (RegulatedParams, "rotate_to_heading_min_angle_rad", 4.0)],
 )  # fmt: skip
 def test_bad_params_name_the_field(cls: type, field: str, value: object) -> None:
@@ -193,8 +194,13 @@ def test_registry_bad_input() -> None:
         make_controller("regulated")
     with pytest.raises(ParameterError, match="no parameter lookahead_dist"):
         make_controller("paper", lookahead_dist=0.6)
-    with pytest.raises(MapError, match="OccupancyGrid"):
+    with pytest.raises(MapError, match="NavigationMap"):
         RegulatedPurePursuit(np.zeros((3, 3), dtype=bool))  # type: ignore[arg-type]
+    with pytest.raises(ParameterError, match="robot radius > 0"):
+        RegulatedPurePursuit(navigation_map(GRID))
+    # The radius is the robot's, from the navigation map: not a controller parameter.
+    with pytest.raises(ParameterError, match="no parameter robot_radius_m"):
+        make_controller("regulated", world=NAV, robot_radius_m=0.3)
     ctrl = make_controller("paper")
     for bad in (np.empty((0, 2)), np.zeros((3, 3)), [[0.0, math.inf]]):
         with pytest.raises(ParameterError, match="path_world_m"):

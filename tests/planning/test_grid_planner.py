@@ -47,11 +47,11 @@ def test_repeated_queries_and_options() -> None:
     planner = GridPlanner(grid, "clearance-astar", weight=4.0, min_clearance=1.5,
                           penalty="priority")  # fmt: skip
     assert planner.prep_ms >= 0.0 and planner.grid.shape == (30, 40)
-    for start, goal in (((0, 0), (39, 29)), ((5, 15), (30, 15)), ((39, 0), (0, 29))):
+    for start, goal in (((2, 2), (37, 27)), ((5, 15), (30, 15)), ((37, 2), (2, 27))):
         r = planner.plan(start, goal)
         ref = clearance_astar(grid, start, goal, weight=4.0, min_clearance=1.5, penalty="priority")
         assert r.path_cells.tolist() == ref.path_cells.tolist()
-    assert planner.plan((0, 0), (39, 29), max_expansions=2).status is PlanStatus.EXPANSION_LIMIT
+    assert planner.plan((2, 2), (37, 27), max_expansions=2).status is PlanStatus.EXPANSION_LIMIT
     with pytest.raises(CellBlockedError):
         planner.plan((15, 12), (0, 0))
 
@@ -60,7 +60,8 @@ def test_repeated_queries_and_options() -> None:
     ("planner", "options", "fragment"),
     [
         ("rrt", {}, "planner must be one of"),
-        ("astar", {"weight": 2.0}, "unexpected keyword"),
+        ("astar", {"weight": 2.0}, "planner 'astar' takes no weight"),
+        ("dijkstra", {"heuristic": "octile"}, "takes no heuristic"),
         ("clearance-astar", {"weight": -1.0}, "weight"),
         ("gbfs", {"heuristic": "zero"}, "no direction"),
     ],

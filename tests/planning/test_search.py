@@ -110,7 +110,8 @@ def test_no_path_is_a_status_not_an_error() -> None:
             "..#..",
         ]
     )
-    for name, planner in PLANNERS.items():
+    for name, info in PLANNERS.items():
+        planner = info.function
         r = planner(grid, (0, 0), (4, 2))
         assert r.status is PlanStatus.NO_PATH, name
         assert r.path_cells.shape == (0, 2)
@@ -133,7 +134,8 @@ def test_bad_budget(bad: object) -> None:
 
 
 def test_start_equals_goal_is_a_one_cell_path() -> None:
-    for planner in PLANNERS.values():
+    for info in PLANNERS.values():
+        planner = info.function
         r = planner(np.zeros((3, 3), bool), (1, 1), (1, 1))
         assert r.found
         assert r.path_cells.tolist() == [[1, 1]]
@@ -153,17 +155,17 @@ def test_one_by_one_map() -> None:
 def test_endpoint_outside_the_map(planner: str, cell: tuple[int, int]) -> None:
     grid = np.zeros((3, 5), bool)
     with pytest.raises(OutOfBoundsError, match=r"start cell .* outside the 5x3 map"):
-        PLANNERS[planner](grid, cell, (0, 0))
+        PLANNERS[planner].function(grid, cell, (0, 0))
     with pytest.raises(OutOfBoundsError, match="goal cell"):
-        PLANNERS[planner](grid, (0, 0), cell)
+        PLANNERS[planner].function(grid, (0, 0), cell)
 
 
 @pytest.mark.parametrize("planner", sorted(PLANNERS))
 def test_endpoint_on_an_obstacle(planner: str) -> None:
     with pytest.raises(CellBlockedError, match=r"goal cell \(2, 1\) is an occupied cell"):
-        PLANNERS[planner](WALL, (0, 0), (2, 1))
+        PLANNERS[planner].function(WALL, (0, 0), (2, 1))
     with pytest.raises(CellBlockedError, match="start cell"):
-        PLANNERS[planner](WALL, (2, 3), (0, 0))
+        PLANNERS[planner].function(WALL, (2, 3), (0, 0))
 
 
 def test_unknown_cells_follow_the_policy() -> None:
@@ -235,12 +237,16 @@ def test_clearance_astar_centres_the_path_in_a_corridor() -> None:
 
 
 def test_clearance_astar_min_clearance_blocks_the_wall_rows() -> None:
-    r = clearance_astar(CORRIDOR, (0, 3), (9, 3), weight=0, min_clearance=3)
+    r = clearance_astar(CORRIDOR, (0, 3), (9, 3), weight=0, min_clearance=3,
+                        border_is_obstacle=False)  # fmt: skip
     assert r.path_cells[:, 1].tolist() == [3] * 10
     with pytest.raises(InsufficientClearanceError, match=r"start cell \(0, 1\) has clearance 1"):
         clearance_astar(CORRIDOR, (0, 1), (9, 3), min_clearance=2)
-    with pytest.raises(InsufficientClearanceError, match=r"less than d_min = 3\.5"):
-        clearance_astar(CORRIDOR, (0, 3), (9, 3), min_clearance=3.5)
+    with pytest.raises(InsufficientClearanceError, match=r"less than d_min \(3\.5 cells\)"):
+        clearance_astar(CORRIDOR, (0, 3), (9, 3), min_clearance=3.5, border_is_obstacle=False)
+    # By default the map edge is a wall (unknown space), so the end columns have clearance 1.
+    with pytest.raises(InsufficientClearanceError, match=r"start cell \(0, 3\) has clearance 1"):
+        clearance_astar(CORRIDOR, (0, 3), (9, 3), weight=0, min_clearance=3)
 
 
 def test_min_clearance_closes_a_narrow_door() -> None:

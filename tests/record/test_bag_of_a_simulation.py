@@ -12,7 +12,7 @@ from rosbags.rosbag2 import Reader
 from rosbags.typesys import Stores, get_typestore
 
 from clearnav.control import make_controller
-from clearnav.grid import clearance_map, d_min_from_radius
+from clearnav.grid import navigation_map
 from clearnav.maps import get_scenario
 from clearnav.planning import clearance_astar
 from clearnav.record import write_rosbag
@@ -22,14 +22,11 @@ from clearnav.sim import SimParams, simulate
 
 def test_bag_of_a_simulated_run_matches_the_run(tmp_path: Path) -> None:
     s = get_scenario("doorway")
-    cmap = clearance_map(s.grid)
-    d_min = d_min_from_radius(0.2, s.grid.resolution_m)
-    plan = clearance_astar(s.grid, s.start_cell, s.goal_cell, min_clearance=d_min, clearance=cmap)
+    nav = navigation_map(s.grid, robot_radius_m=0.2)
+    plan = clearance_astar(nav, s.start_cell, s.goal_cell)
     path = plan.path_world_m
     start = RobotState(x_m=path[0, 0], y_m=path[0, 1], yaw_rad=0.0)
-    run = simulate(
-        s.grid, path, make_controller("paper"), start, params=SimParams(), clearance=cmap
-    )
+    run = simulate(nav, path, make_controller("paper"), start, params=SimParams())
     assert run.outcome.value == "reached"
     trace = run.trace
     bag = write_rosbag(tmp_path / "bag", s.grid, trace)

@@ -9,8 +9,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from clearnav.errors import MapError, ParameterError
-from clearnav.grid import OccupancyGrid, clearance_map
+from clearnav.errors import ParameterError
+from clearnav.grid import ClearanceParams, OccupancyGrid, navigation_map
 from clearnav.robot import ExactFootprint, SampledFootprint, make_footprint
 
 
@@ -110,12 +110,17 @@ def test_make_footprint_and_bad_input() -> None:
         SampledFootprint(grid, -0.2)
     with pytest.raises(ParameterError, match="rim_points"):
         SampledFootprint(grid, 0.2, 0)
-    with pytest.raises(MapError, match="manhattan"):
-        ExactFootprint(grid, 0.2, clearance=clearance_map(grid, metric="manhattan"))
-    with pytest.raises(MapError, match="shape"):
-        ExactFootprint(grid, 0.2, clearance=clearance_map(np.zeros((3, 3), dtype=bool)))
+    with pytest.raises(ParameterError, match="radius_m is required"):
+        ExactFootprint(grid)
+    assert ExactFootprint(navigation_map(grid, robot_radius_m=0.3)).radius_m == 0.3
+
+
+def test_the_footprint_sees_the_navigation_maps_unknown_policy() -> None:
+    grid = room()
     unknown = np.zeros(grid.shape, dtype=bool)
     unknown[5, 5] = True
     g2 = OccupancyGrid(grid.occupied, resolution_m=0.05, unknown=unknown)
-    with pytest.raises(MapError, match="unknown"):
-        ExactFootprint(g2, 0.2, clearance=clearance_map(g2, unknown="free"))
+    x, y = g2.cell_to_world(5, 5)
+    assert ExactFootprint(g2, 0.05).collides(x, y)
+    free = navigation_map(g2, ClearanceParams(unknown="free"), robot_radius_m=0.05)
+    assert not ExactFootprint(free).collides(x, y)

@@ -11,7 +11,8 @@ from numpy.typing import ArrayLike
 
 from clearnav.control import ControlOutput
 from clearnav.errors import CellBlockedError, OutOfBoundsError, ParameterError
-from clearnav.grid import OccupancyGrid
+from clearnav.grid import OccupancyGrid, navigation_map
+from clearnav.robot import RobotParams
 from clearnav.sim import (
     DiffDriveLimits,
     RobotState,
@@ -144,14 +145,30 @@ def test_bad_input() -> None:
 
 @pytest.mark.parametrize(
     ("field", "value"),
-    [("dt_s", 0.0), ("dt_s", -0.05), ("dt_s", math.nan), ("robot_radius_m", 0.0),
-     ("robot_radius_m", -0.2), ("max_time_s", 0.0), ("goal_tolerance_m", -1.0),
-     ("stuck_time_s", 0.0), ("max_contact_time_s", -1.0), ("footprint", "square"),
-     ("rim_points", 0), ("limits", 3.0)],
+    [("dt_s", 0.0), ("dt_s", -0.05), ("dt_s", math.nan), ("max_time_s", 0.0),
+     ("goal_tolerance_m", -1.0), ("stuck_time_s", 0.0), ("max_contact_time_s", -1.0),
+     ("footprint", "square"), ("rim_points", 0)],
 )  # fmt: skip
 def test_bad_sim_params_name_the_field(field: str, value: object) -> None:
     with pytest.raises(ParameterError, match=field):
         SimParams(**{field: value})  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize(
+    ("field", "value"), [("radius_m", -0.2), ("radius_m", math.nan), ("limits", 3.0)]
+)
+def test_bad_robot_params_name_the_field(field: str, value: object) -> None:
+    with pytest.raises(ParameterError, match=field):
+        RobotParams(**{field: value})  # type: ignore[arg-type]
+
+
+def test_the_robot_must_be_the_navigation_maps() -> None:
+    nav = navigation_map(walled(), robot_radius_m=0.2)
+    start = RobotState(x_m=1.0, y_m=2.0, yaw_rad=0.0)
+    with pytest.raises(ParameterError, match=r"built for a robot of radius 0\.2 m"):
+        simulate(nav, FAR_GOAL, Scripted(0.0, 0.0), start, robot=RobotParams(radius_m=0.3))
+    with pytest.raises(ParameterError, match="radius > 0"):
+        simulate(navigation_map(walled()), FAR_GOAL, Scripted(0.0, 0.0), start)
 
 
 def test_runs_too_long_to_record_are_refused() -> None:

@@ -1,8 +1,8 @@
 """Planners × controllers over the built-in scenarios: does the robot keep the plan's clearance?
 
 The paper's limitation (PAPER.md §1): a fixed-lookahead follower cuts corners and
-can spoil a safe plan. Each row plans with A* or Clearance A* (both at the robot's
-d_min, on a clearance map whose map edge is a wall), then follows the plan in the
+can spoil a safe plan. Each row plans with A* or Clearance A* (both keeping the
+robot's disc clear, on the navigation map whose map edge is a wall), then follows the plan in the
 simulator with one controller from the path's first cell, facing along the path.
 Runs are deterministic: the same inputs give the same rows.
 
@@ -16,23 +16,30 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass
+from typing import cast
 
 from clearnav import _validate
 from clearnav.control import CONTROLLERS, make_controller
-from clearnav.errors import CellBlockedError, ParameterError
-from clearnav.grid.clearance import clearance_map, d_min_from_radius
+from clearnav.errors import CellBlockedError, ParameterError, RequestError
+from clearnav.grid.navmap import ClearanceParams, NavigationMap, navigation_map
 from clearnav.maps.scenarios import (
     CLEARANCE_SCENARIOS,
     get_scenario,
     scenario_names,
 )
-from clearnav.planning import clearance_astar, path_metrics
-from clearnav.robot import FootprintModel, RobotState
-from clearnav.sim import SimParams, SimTrace, simulate
+from clearnav.planning import (
+    PLANNERS,
+    PenaltyParams,
+    PlannerName,
+    SearchParams,
+    path_metrics,
+    plan,
+)
+from clearnav.robot import RobotParams, RobotState
+from clearnav.sim import SimParams, SimResult, SimTrace, simulate
 
-__all__ = ["DEFAULT_RADIUS_M", "ControllerRow", "controller_table"]
+__all__ = ["ControllerRow", "controller_table"]
 
-DEFAULT_RADIUS_M = 0.2  # the robot of the paper's scenarios (the clearance ones carry their own)
 PLANNER_NAMES = ("astar", "clearance-astar")
 
 
@@ -64,39 +71,24 @@ class ControllerRow:
         return out
 
 
-def _blocked_row(
-    scenario: str,
-    planner: str,
-    weight: float,
-    controller: str,
-    plan_length_m: float,
-    plan_min_clearance_m: float,
-    radius: float,
-) -> ControllerRow:
-    nan = math.nan
-    return ControllerRow(
-        scenario=scenario, planner=planner, weight=None if planner == "astar" else weight,
-        controller=controller, outcome="start_blocked", time_s=nan, length_m=nan, contacts=0,
-        contact_time_s=nan, min_clearance_m=nan, mean_clearance_m=nan, min_margin_m=nan,
-        cross_track_mean_m=nan, cross_track_max_m=nan, plan_length_m=plan_length_m,
-        plan_min_clearance_m=plan_min_clearance_m, robot_radius_m=radius,
-    )  # fmt: skip
-
-
 def controller_table(
     scenarios: Sequence[str] | None = None,
     *,
     planners: Sequence[str] = PLANNER_NAMES,
-    weight: float = 8.0,
+    weight: float = PenaltyParams().weight,
     controllers: Sequence[str] | None = None,
-    footprint: FootprintModel = "exact",
-    max_time_s: float = 120.0,
+    robot_radius_m: float | None = None,
+    clearance: ClearanceParams | None = None,
+    sim: SimParams | None = None,
     traces: dict[tuple[str, str, str], SimTrace] | None = None,
 ) -> tuple[ControllerRow, ...]:
     """Every scenario × planner × controller, as rows (see the module docstring).
 
-    When ``traces`` is given, each run's :class:`~clearnav.sim.SimTrace` is stored
-    in it under ``(scenario, planner, controller)`` (for figures).
+    ``robot_radius_m`` (default: each scenario's own robot, else the default
+    robot) sizes the planners' floor, the controllers' collision check and the
+    simulated footprint alike. When ``traces`` is given, each run's
+    :class:`~clearnav.sim.SimTrace` is stored in it under
+    ``(scenario, planner, controller)`` (for figures).
     """
     names = (
         tuple(n.removeprefix("scenario:") for n in scenarios)
@@ -108,60 +100,93 @@ def controller_table(
             raise ParameterError(
                 f"unknown scenario {n!r}; valid names are {', '.join(scenario_names())}"
             )
+    chosen_planners: list[PlannerName] = []
     for p in planners:
-        _validate.choice("planner", p, PLANNER_NAMES)
+        _validate.choice("planner", p, tuple(PLANNERS))
+        chosen_planners.append(cast(PlannerName, p))
     chosen = tuple(controllers) if controllers else tuple(CONTROLLERS)
     for c in chosen:
         _validate.choice("controller", c, tuple(CONTROLLERS))
-    lam = _validate.non_negative("weight", weight)
-    rows = []
+    penalty = PenaltyParams(weight=weight)
+    params = SimParams() if sim is None else sim
+    rows: list[ControllerRow] = []
     for name in names:
         s = get_scenario(name)
-        g = s.grid
-        radius = s.robot_radius_m or DEFAULT_RADIUS_M
-        d_min = d_min_from_radius(radius, g.resolution_m)
-        cmap = clearance_map(g, border_is_obstacle=True)
-        params = SimParams(robot_radius_m=radius, footprint=footprint, max_time_s=max_time_s)
-        for planner in planners:
-            w = 0.0 if planner == "astar" else lam
-            plan = clearance_astar(
-                g, s.start_cell, s.goal_cell, weight=w, min_clearance=d_min, clearance=cmap
-            )
-            if not plan.found:
-                continue
-            path = plan.path_world_m
-            pm = path_metrics(plan.path_cells, cmap)
-            dx, dy = path[min(2, len(path) - 1)] - path[0]
-            start = RobotState(x_m=path[0, 0], y_m=path[0, 1], yaw_rad=math.atan2(dy, dx))
-            for controller_name in chosen:
-                controller = make_controller(controller_name, grid=g, clearance=cmap)
-                try:
-                    r = simulate(g, path, controller, start, params=params, clearance=cmap)
-                    if traces is not None:
-                        traces[(name, planner, controller_name)] = r.trace
-                except CellBlockedError:
-                    rows.append(_blocked_row(name, planner, w, controller_name, plan.length_m,
-                                             pm.min_clearance * g.resolution_m, radius))  # fmt: skip
-                    continue
-                rows.append(
-                    ControllerRow(
-                        scenario=name,
-                        planner=planner,
-                        weight=None if planner == "astar" else lam,
-                        controller=controller_name,
-                        outcome=r.outcome.value,
-                        time_s=r.time_s,
-                        length_m=r.length_m,
-                        contacts=r.contacts,
-                        contact_time_s=r.contact_time_s,
-                        min_clearance_m=r.min_clearance_m,
-                        mean_clearance_m=r.mean_clearance_m,
-                        min_margin_m=r.min_margin_m,
-                        cross_track_mean_m=r.cross_track_mean_m,
-                        cross_track_max_m=r.cross_track_max_m,
-                        plan_length_m=plan.length_m,
-                        plan_min_clearance_m=pm.min_clearance * g.resolution_m,
-                        robot_radius_m=radius,
-                    )
-                )
+        radius = robot_radius_m or s.robot_radius_m or RobotParams().radius_m
+        nav = navigation_map(s.grid, clearance, robot_radius_m=radius)
+        for planner in chosen_planners:
+            rows += _planner_rows(nav, name, planner, penalty, chosen, params, traces)
     return tuple(rows)
+
+
+@dataclass(frozen=True)
+class _PlanFacts:
+    """What every row of one plan shares."""
+
+    scenario: str
+    planner: str
+    weight: float | None
+    plan_length_m: float
+    plan_min_clearance_m: float
+    robot_radius_m: float
+
+    def row(self, controller: str, run: SimResult | None) -> ControllerRow:
+        """The row of one controller's run; ``None`` when the robot did not fit at the start."""
+        nan = math.nan
+        return ControllerRow(
+            scenario=self.scenario, planner=self.planner, weight=self.weight,
+            controller=controller,
+            outcome="start_blocked" if run is None else run.outcome.value,
+            time_s=nan if run is None else run.time_s,
+            length_m=nan if run is None else run.length_m,
+            contacts=0 if run is None else run.contacts,
+            contact_time_s=nan if run is None else run.contact_time_s,
+            min_clearance_m=nan if run is None else run.min_clearance_m,
+            mean_clearance_m=nan if run is None else run.mean_clearance_m,
+            min_margin_m=nan if run is None else run.min_margin_m,
+            cross_track_mean_m=nan if run is None else run.cross_track_mean_m,
+            cross_track_max_m=nan if run is None else run.cross_track_max_m,
+            plan_length_m=self.plan_length_m, plan_min_clearance_m=self.plan_min_clearance_m,
+            robot_radius_m=self.robot_radius_m,
+        )  # fmt: skip
+
+
+def _planner_rows(
+    nav: NavigationMap,
+    scenario: str,
+    planner: PlannerName,
+    penalty: PenaltyParams,
+    controllers: Sequence[str],
+    params: SimParams,
+    traces: dict[tuple[str, str, str], SimTrace] | None,
+) -> list[ControllerRow]:
+    """One planner's plan on one scenario, followed by every controller."""
+    s = get_scenario(scenario)
+    weight = penalty.weight if PLANNERS[planner].penalty else None
+    nan = math.nan
+    try:
+        result = plan(nav, s.start_cell, s.goal_cell, search=SearchParams(planner=planner),
+                      penalty=penalty)  # fmt: skip
+    except RequestError:
+        # The robot does not fit at the start (or the goal): a row per controller says so.
+        facts = _PlanFacts(scenario, planner, weight, nan, nan, nav.robot_radius_m)
+        return [facts.row(c, None) for c in controllers]
+    if not result.found:
+        return []
+    path = result.path_world_m
+    pm = path_metrics(result.path_cells, nav.clearance)
+    facts = _PlanFacts(scenario, planner, weight, result.length_m,
+                       pm.min_clearance * nav.grid.resolution_m, nav.robot_radius_m)  # fmt: skip
+    dx, dy = path[min(2, len(path) - 1)] - path[0]
+    start = RobotState(x_m=path[0, 0], y_m=path[0, 1], yaw_rad=math.atan2(dy, dx))
+    rows = []
+    for name in controllers:
+        try:
+            run = simulate(nav, path, make_controller(name, world=nav), start, params=params)
+        except CellBlockedError:
+            rows.append(facts.row(name, None))
+            continue
+        if traces is not None:
+            traces[(scenario, planner, name)] = run.trace
+        rows.append(facts.row(name, run))
+    return rows

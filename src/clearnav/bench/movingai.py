@@ -26,7 +26,7 @@ from clearnav import _validate
 from clearnav.errors import MapFormatError
 from clearnav.grid.occupancy import OccupancyGrid
 from clearnav.maps.movingai import ScenarioEntry, find_map_for_scen, read_movingai_map, read_scen
-from clearnav.planning.search import GridPlanner, warm_up
+from clearnav.planning import GridPlanner, warm_up
 
 __all__ = [
     "MovingAIMapSummary",

@@ -2,16 +2,10 @@
 
 Random start/goal pairs are drawn (seeded) in known-free space where a robot of
 the given radius fits, at least ``min_distance_m`` apart and always connected;
-every planner (and every λ of Clearance A*) plans each pair with the same
-minimum clearance d_min, and the paths are judged against one exact Euclidean
-clearance map. Unknown cells are obstacles throughout.
-
-Connectivity: the passable cells are those known free with clearance ≥ d_min.
-8-connected moves without corner cutting reach exactly the 4-connected
-components of that mask (a legal diagonal step has both orthogonal cells
-passable, so it can be replaced by two straight steps), so a pair is drawn
-inside one 4-connected component, labelled by :func:`label_components`; no
-search is wasted on disconnected pairs.
+every planner (and every λ of Clearance A*) plans each pair on one navigation
+map, keeping the robot's disc clear of every obstacle edge, and the paths are
+judged against its exact Euclidean clearance map. Unknown cells and the map edge
+are obstacles throughout. The pairs come from :mod:`clearnav.bench.pairs`.
 
 Nothing here prints: progress goes to an optional callback.
 """
@@ -20,19 +14,26 @@ from __future__ import annotations
 
 import math
 import statistics
-import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
 
 from clearnav import _validate
+from clearnav.bench.pairs import PlanningPair, passable_known_free, sample_pairs
 from clearnav.errors import NoFreePairError, ParameterError
-from clearnav.grid.clearance import ClearanceMap, clearance_map, d_min_from_radius
+from clearnav.grid.navmap import ClearanceParams, NavigationMap
 from clearnav.grid.occupancy import OccupancyGrid
-from clearnav.planning import PENALTY_MODES, PLANNERS, PenaltyMode, PlanResult, path_metrics
-from clearnav.planning.search import GridPlanner, warm_up
+from clearnav.planning import (
+    PENALTY_MODES,
+    PLANNERS,
+    GridPlanner,
+    PenaltyMode,
+    PenaltyParams,
+    path_metrics,
+    warm_up,
+)
+from clearnav.robot.params import RobotParams
 
 __all__ = [
     "ComparisonToAstar",
@@ -42,7 +43,6 @@ __all__ = [
     "PlanningPair",
     "RosmapBenchConfig",
     "RosmapReport",
-    "label_components",
     "run_rosmap_bench",
     "sample_pairs",
 ]
@@ -51,9 +51,6 @@ ProgressCallback = Callable[[int, int], None]
 
 CLEARANCE_PLANNER = "clearance-astar"
 REFERENCE_PLANNER = "astar"
-
-# Random goals tried inside a component before listing every far-enough cell.
-_GOAL_DRAWS = 32
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -70,7 +67,8 @@ class RosmapBenchConfig:
         Least straight-line distance between start and goal, metres (>= 0; the
         goal always differs from the start).
     robot_radius_m : float
-        Robot radius, metres (>= 0); d_min = radius / resolution cells.
+        Robot radius, metres (>= 0): every planner keeps the disc (plus the
+        clearance model's safety margin) clear of obstacle edges.
     safe_margin_m : float
         A path cell is *safe* when its clearance is at least radius + margin, metres (>= 0).
     planners : tuple of str
@@ -81,16 +79,20 @@ class RosmapBenchConfig:
     penalty : {"path", "priority"}
         How ``clearance-astar`` applies the penalty (see
         :func:`clearnav.planning.clearance_astar`).
+    clearance : ClearanceParams
+        The clearance model of the navigation map (metric, unknown, border,
+        safety margin).
     """
 
     pairs: int = 100
     seed: int = 33
     min_distance_m: float = 3.0
-    robot_radius_m: float = 0.2
+    robot_radius_m: float = RobotParams().radius_m
     safe_margin_m: float = 0.1
     planners: tuple[str, ...] = (REFERENCE_PLANNER, CLEARANCE_PLANNER)
-    lambdas: tuple[float, ...] = (8.0,)
-    penalty: PenaltyMode = "path"
+    lambdas: tuple[float, ...] = (PenaltyParams().weight,)
+    penalty: PenaltyMode = PenaltyParams().penalty
+    clearance: ClearanceParams = field(default_factory=ClearanceParams)
 
     def __post_init__(self) -> None:
         _validate.positive_int("pairs", self.pairs)
@@ -117,6 +119,8 @@ class RosmapBenchConfig:
         if len(set(lambdas)) != len(lambdas):
             raise ParameterError(f"lambdas must not repeat a value, got {list(lambdas)}")
         _validate.choice("penalty", self.penalty, PENALTY_MODES)
+        if not isinstance(self.clearance, ClearanceParams):
+            raise ParameterError(f"clearance must be a ClearanceParams, got {self.clearance!r}")
         object.__setattr__(self, "planners", planners)
         object.__setattr__(self, "lambdas", lambdas)
 
@@ -141,26 +145,6 @@ class RosmapBenchConfig:
             "lambdas": list(self.lambdas),
             "penalty": self.penalty,
         }
-
-
-@dataclass(frozen=True)
-class PlanningPair:
-    """A start/goal query.
-
-    Attributes
-    ----------
-    index : int
-        Position in the drawn sequence, from 0.
-    start, goal : tuple of int
-        Cells ``(x, y)`` = (column, row).
-    distance_m : float
-        Straight-line distance between the cell centres, metres.
-    """
-
-    index: int
-    start: tuple[int, int]
-    goal: tuple[int, int]
-    distance_m: float
 
 
 @dataclass(frozen=True)
@@ -402,191 +386,6 @@ class RosmapReport:
         }
 
 
-# -- connected components --------------------------------------------------------------
-def label_components(passable: ArrayLike) -> tuple[NDArray[np.int32], int]:
-    """4-connected components of a (H, W) bool mask.
-
-    Union-find over horizontal runs: each row's runs of True cells are nodes,
-    runs that touch vertically are joined. Pure numpy plus a Python loop over the
-    distinct touching run pairs (far fewer than cells).
-
-    Returns
-    -------
-    labels : (H, W) int32
-        0 on False cells, 1..n on True cells, numbered in row-major order of each
-        component's first cell.
-    n : int
-        Number of components.
-
-    Examples
-    --------
-    >>> mask = np.array([[1, 1, 0, 1],
-    ...                  [0, 1, 0, 1],
-    ...                  [1, 0, 0, 1]], dtype=bool)
-    >>> labels, n = label_components(mask)
-    >>> n
-    3
-    >>> labels.tolist()
-    [[1, 1, 0, 2], [0, 1, 0, 2], [3, 0, 0, 2]]
-    """
-    mask = np.asarray(passable, dtype=bool)
-    if mask.ndim != 2:
-        raise ParameterError(f"passable must be a 2-D array indexed [y, x], got {mask.shape}")
-    h, w = mask.shape
-    # A False column after each row keeps runs from wrapping onto the next row.
-    padded = np.zeros((h, w + 1), dtype=bool)
-    padded[:, :w] = mask
-    cells = padded.ravel()
-    begins = cells.copy()
-    begins[1:] &= ~cells[:-1]
-    run_of = (np.cumsum(begins) * cells).reshape(h, w + 1)[:, :w]  # 0 = none, 1..R
-    n_runs = int(begins.sum())
-    if n_runs == 0:
-        return np.zeros((h, w), dtype=np.int32), 0
-    upper, lower = run_of[:-1], run_of[1:]
-    touch = (upper > 0) & (lower > 0)
-    keys = np.unique(upper[touch].astype(np.int64) * (n_runs + 1) + lower[touch])
-    parent = list(range(n_runs + 1))
-
-    def find(i: int) -> int:
-        root = i
-        while parent[root] != root:
-            root = parent[root]
-        while parent[i] != root:
-            parent[i], i = root, parent[i]
-        return root
-
-    for a, b in zip((keys // (n_runs + 1)).tolist(), (keys % (n_runs + 1)).tolist(), strict=True):
-        ra, rb = find(a), find(b)
-        if ra != rb:
-            # The smaller run id wins, so the numbering follows row-major order.
-            if ra < rb:
-                parent[rb] = ra
-            else:
-                parent[ra] = rb
-    roots = np.array([find(i) for i in range(n_runs + 1)], dtype=np.int64)
-    # Roots are the smallest run id of their component: rank them 1..n in order.
-    distinct, rank = np.unique(roots[1:], return_inverse=True)
-    relabel = np.zeros(n_runs + 1, dtype=np.int32)
-    relabel[1:] = rank.astype(np.int32) + 1
-    return relabel[run_of], int(distinct.size)
-
-
-# -- pairs ----------------------------------------------------------------------------
-def _passable(grid: OccupancyGrid, clearance: ClearanceMap, d_min: float) -> NDArray[np.bool_]:
-    # Known free explicitly: with d_min = 0 the clearance test alone would admit
-    # unknown cells if the map was built with unknown = free.
-    out: NDArray[np.bool_] = grid.free & (clearance.distance_cells >= d_min)
-    return out
-
-
-def sample_pairs(
-    grid: OccupancyGrid,
-    clearance: ClearanceMap,
-    *,
-    count: int,
-    seed: int,
-    min_distance_m: float,
-    d_min: float,
-) -> tuple[PlanningPair, ...]:
-    """Draw ``count`` connected start/goal pairs where the robot fits.
-
-    Both cells are known free with clearance ≥ ``d_min`` (cells), lie in the same
-    4-connected component of such cells, differ, and are at least
-    ``min_distance_m`` apart (straight line between centres). The start is drawn
-    uniformly among the cells that have such a partner, the goal uniformly among
-    its partners. Pairs may repeat on a map with few of them.
-
-    Raises
-    ------
-    NoFreePairError
-        No such pair exists (the map is too small, too cluttered or all occupied).
-
-    Examples
-    --------
-    >>> grid = OccupancyGrid(np.zeros((4, 40), dtype=bool), resolution_m=0.1)
-    >>> cmap = clearance_map(grid, border_is_obstacle=True)
-    >>> pairs = sample_pairs(grid, cmap, count=2, seed=1, min_distance_m=3.0, d_min=1.0)
-    >>> all(p.distance_m >= 3.0 for p in pairs), len(pairs)
-    (True, 2)
-    """
-    n = _validate.count("count", count)
-    min_dist = _validate.non_negative("min_distance_m", min_distance_m)
-    res = grid.resolution_m
-    passable = _passable(grid, clearance, d_min)
-    labels, n_comp = label_components(passable)
-    where = f"map {grid.name or '(unnamed)'} ({grid.width}x{grid.height} cells, {res:g} m/cell)"
-    rule = (
-        f"two known-free cells with clearance >= {d_min:g} cells, connected and at least "
-        f"{min_dist:g} m apart"
-    )
-    if n_comp == 0:
-        raise NoFreePairError(
-            f"{where} has no free cell with clearance >= {d_min:g} cells "
-            f"({int(grid.free.sum())} known-free cells in all); need {rule}"
-        )
-    ys, xs = np.nonzero(passable)
-    comp = labels[ys, xs]
-    order = np.argsort(comp, kind="stable")
-    xs_sorted, ys_sorted, comp_sorted = xs[order], ys[order], comp[order]
-    bounds = np.searchsorted(comp_sorted, np.arange(1, n_comp + 2))
-    first, last = bounds[:-1], bounds[1:]
-    x_lo = np.minimum.reduceat(xs_sorted, first)
-    x_hi = np.maximum.reduceat(xs_sorted, first)
-    y_lo = np.minimum.reduceat(ys_sorted, first)
-    y_hi = np.maximum.reduceat(ys_sorted, first)
-    extent_m = np.hypot(x_hi - x_lo, y_hi - y_lo) * res
-    # Necessary for a far-enough pair in a component; checked exactly per start below.
-    eligible = (last - first >= 2) & (extent_m >= min_dist)
-    if not eligible.any():
-        raise NoFreePairError(
-            f"{where}: no {rule}; the widest connected free region spans "
-            f"{float(extent_m.max()):.2f} m"
-        )
-    candidates = np.nonzero(eligible[comp - 1])[0]  # indices into xs/ys, row-major
-    rng = np.random.default_rng(seed)
-    pairs: list[PlanningPair] = []
-    max_starts = 1000 + 100 * n
-    tries = 0
-    while len(pairs) < n and tries < max_starts:
-        tries += 1
-        i = int(candidates[rng.integers(len(candidates))])
-        sx, sy = int(xs[i]), int(ys[i])
-        c = int(comp[i]) - 1
-        lo, hi = int(first[c]), int(last[c])
-        goal = None
-        for _ in range(_GOAL_DRAWS):
-            j = int(rng.integers(lo, hi))
-            d = math.hypot(int(xs_sorted[j]) - sx, int(ys_sorted[j]) - sy) * res
-            if d >= min_dist and d > 0:
-                goal = j
-                break
-        if goal is None:
-            gx, gy = xs_sorted[lo:hi], ys_sorted[lo:hi]
-            dist = np.hypot(gx - sx, gy - sy) * res
-            far = np.nonzero((dist >= min_dist) & (dist > 0))[0]
-            if far.size == 0:
-                continue
-            goal = lo + int(far[rng.integers(far.size)])
-        gx_, gy_ = int(xs_sorted[goal]), int(ys_sorted[goal])
-        pairs.append(
-            PlanningPair(
-                index=len(pairs),
-                start=(sx, sy),
-                goal=(gx_, gy_),
-                distance_m=math.hypot(gx_ - sx, gy_ - sy) * res,
-            )
-        )
-    if not pairs:
-        raise NoFreePairError(f"{where}: no {rule} (tried {tries} start cells)")
-    if len(pairs) < n:
-        raise NoFreePairError(
-            f"{where}: found only {len(pairs)} of {n} pairs ({rule}) after trying {tries} "
-            f"start cells; lower --min-distance-m or --robot-radius"
-        )
-    return tuple(pairs)
-
-
 # -- the run --------------------------------------------------------------------------
 def _nanmean(values: Sequence[float]) -> float:
     finite = [v for v in values if not math.isnan(v)]
@@ -650,7 +449,7 @@ def run_rosmap_bench(
     Parameters
     ----------
     grid : OccupancyGrid
-        The map (any resolution); unknown cells are obstacles.
+        The map (any resolution); unknown cells and the map edge are obstacles.
     config : RosmapBenchConfig, optional
         Defaults: 100 pairs, seed 33, 3 m apart, radius 0.2 m, margin 0.1 m,
         ``astar`` and ``clearance-astar`` at λ = 8 with the path penalty.
@@ -664,14 +463,13 @@ def run_rosmap_bench(
     Raises
     ------
     NoFreePairError
-        The map holds no pair as asked (see :func:`sample_pairs`).
+        The map holds no pair as asked (see :func:`~clearnav.bench.pairs.sample_pairs`).
 
     Notes
     -----
-    One exact Euclidean clearance map (unknown = obstacle) serves every planner,
-    both as the d_min mask and to judge the paths. ``astar`` is Clearance A* with
-    λ = 0 at the same d_min; ``dijkstra``, ``bfs`` and ``gbfs`` plan on the grid
-    with every cell of clearance < d_min blocked, which is the same constraint.
+    One navigation map serves every planner: each keeps the robot's floor (the
+    disc of the robot radius clear of every obstacle edge) and the paths are
+    judged on its exact Euclidean clearance.
 
     Examples
     --------
@@ -683,76 +481,72 @@ def run_rosmap_bench(
     [1.0, 1.0]
     """
     cfg = RosmapBenchConfig() if config is None else config
-    res = grid.resolution_m
-    d_min = d_min_from_radius(cfg.robot_radius_m, res)
-    # Load the distance kernel from numba's cache first, so clearance_ms is the map's own.
-    clearance_map(np.eye(2, dtype=bool))
-    t0 = time.perf_counter()
-    cmap = clearance_map(grid, metric="euclidean", unknown="obstacle")
-    clearance_ms = (time.perf_counter() - t0) * 1e3
-    pairs = sample_pairs(
-        grid, cmap, count=cfg.pairs, seed=cfg.seed, min_distance_m=cfg.min_distance_m, d_min=d_min
-    )
-    safe_cells = (cfg.robot_radius_m + cfg.safe_margin_m) / res
-    runs = cfg.runs()
+    # Load the distance kernels from numba's cache first, so clearance_ms is the map's own.
+    NavigationMap.build(OccupancyGrid(np.eye(2, dtype=bool)))
+    nav = NavigationMap.build(grid, cfg.clearance, robot_radius_m=cfg.robot_radius_m)
+    pairs = sample_pairs(nav, count=cfg.pairs, seed=cfg.seed, min_distance_m=cfg.min_distance_m)
     warm_up()
+    planners = _planners(nav, cfg)
+    results = _plan_pairs(nav, cfg, planners, pairs, progress)
+    return _report(nav, cfg, pairs, results)
 
-    # One planner per (planner, λ): the map-dependent arrays are built once.
-    planners: dict[tuple[str, float | None], GridPlanner] = {}
-    for name, lam in runs:
-        if name in (REFERENCE_PLANNER, CLEARANCE_PLANNER):
-            planners[(name, lam)] = GridPlanner(
-                grid,
-                "clearance-astar",
-                weight=0.0 if lam is None else lam,
-                min_clearance=d_min,
-                penalty=cfg.penalty,
-                clearance=cmap,
-            )
+
+def _planners(
+    nav: NavigationMap, cfg: RosmapBenchConfig
+) -> dict[tuple[str, float | None], GridPlanner]:
+    """One planner per (planner, λ): the map-dependent arrays are built once."""
+    out: dict[tuple[str, float | None], GridPlanner] = {}
+    for name, lam in cfg.runs():
+        if PLANNERS[name].penalty:  # type: ignore[index]  # names validated by the config
+            out[(name, lam)] = GridPlanner(nav, name, weight=lam, penalty=cfg.penalty)
         else:
-            # Planners without a clearance rule run on the grid with cells below d_min blocked.
-            inflated = OccupancyGrid(
-                grid.blocked("obstacle") | (cmap.distance_cells < d_min),
-                resolution_m=res,
-                origin_x_m=grid.origin_x_m,
-                origin_y_m=grid.origin_y_m,
-                name=grid.name,
-            )
-            planners[(name, lam)] = GridPlanner(inflated, name)
+            out[(name, lam)] = GridPlanner(nav, name)
+    return out
 
-    def plan(name: str, lam: float | None, pair: PlanningPair) -> PlanResult:
-        return planners[(name, lam)].plan(pair.start, pair.goal)
 
-    total = len(pairs) * len(runs)
-    by_run: dict[tuple[str, float | None], list[PairResult]] = {run: [] for run in runs}
+def _plan_pairs(
+    nav: NavigationMap,
+    cfg: RosmapBenchConfig,
+    planners: dict[tuple[str, float | None], GridPlanner],
+    pairs: Sequence[PlanningPair],
+    progress: ProgressCallback | None,
+) -> tuple[PairResult, ...]:
+    """Every pair with every planner, judged on the navigation map's clearance."""
+    res = nav.grid.resolution_m
+    safe_cells = (cfg.robot_radius_m + cfg.safe_margin_m) / res
+    total = len(pairs) * len(planners)
     results: list[PairResult] = []
     nan = math.nan
     for pair in pairs:
-        for name, lam in runs:
-            r = plan(name, lam, pair)
+        for (name, lam), planner in planners.items():
+            r = planner.plan(pair.start, pair.goal)
             length_m = min_clr = mean_clr = safe_pct = nan
             if r.found:
-                m = path_metrics(r.path_cells, cmap, safe_clearance=safe_cells)
+                m = path_metrics(r.path_cells, nav.clearance, safe_clearance=safe_cells)
                 length_m = r.length_m
                 min_clr, mean_clr = m.min_clearance * res, m.mean_clearance * res
                 safe_pct = 100.0 * m.safe_fraction
-            record = PairResult(
-                pair=pair,
-                planner=name,
-                lambda_=lam,
-                status=r.status.value,
-                length_m=length_m,
-                min_clearance_m=min_clr,
-                mean_clearance_m=mean_clr,
-                safe_pct=safe_pct,
-                cost=r.cost,
-                time_ms=r.time_ms,
-                expansions=r.expansions,
-            )
-            results.append(record)
-            by_run[(name, lam)].append(record)
+            results.append(PairResult(
+                pair=pair, planner=name, lambda_=lam, status=r.status.value,
+                length_m=length_m, min_clearance_m=min_clr, mean_clearance_m=mean_clr,
+                safe_pct=safe_pct, cost=r.cost, time_ms=r.time_ms, expansions=r.expansions,
+            ))  # fmt: skip
             if progress is not None:
                 progress(len(results), total)
+    return tuple(results)
+
+
+def _report(
+    nav: NavigationMap,
+    cfg: RosmapBenchConfig,
+    pairs: tuple[PlanningPair, ...],
+    results: tuple[PairResult, ...],
+) -> RosmapReport:
+    """Summaries per run and the comparison of each λ with A*."""
+    runs = cfg.runs()
+    by_run: dict[tuple[str, float | None], list[PairResult]] = {run: [] for run in runs}
+    for record in results:
+        by_run[(record.planner, record.lambda_)].append(record)
     summary = tuple(_summarise(name, lam, by_run[(name, lam)]) for name, lam in runs)
     comparisons: tuple[ComparisonToAstar, ...] = ()
     if REFERENCE_PLANNER in cfg.planners and CLEARANCE_PLANNER in cfg.planners:
@@ -760,19 +554,20 @@ def run_rosmap_bench(
         comparisons = tuple(
             _compare(lam, reference, by_run[(CLEARANCE_PLANNER, lam)]) for lam in cfg.lambdas
         )
+    grid = nav.grid
     return RosmapReport(
         map_name=grid.name,
         width=grid.width,
         height=grid.height,
-        resolution_m=res,
-        d_min_cells=d_min,
+        resolution_m=grid.resolution_m,
+        d_min_cells=nav.min_clearance_cells,
         safe_clearance_m=cfg.robot_radius_m + cfg.safe_margin_m,
         free_cells=int(grid.free.sum()),
-        passable_cells=int(np.count_nonzero(_passable(grid, cmap, d_min))),
-        clearance_ms=clearance_ms,
+        passable_cells=int(np.count_nonzero(passable_known_free(nav))),
+        clearance_ms=nav.build_ms,
         config=cfg,
         pairs=pairs,
-        results=tuple(results),
+        results=results,
         summary=summary,
         comparisons=comparisons,
     )

@@ -11,7 +11,6 @@ in the path cost) plus the λ = 8 row the paper recommends but never measured.
 from __future__ import annotations
 
 import math
-import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from functools import partial
@@ -20,7 +19,8 @@ from typing import Literal
 from clearnav import _validate
 from clearnav.bench.timing import time_repeated
 from clearnav.errors import ParameterError
-from clearnav.grid.clearance import ClearanceMap, clearance_map, d_min_from_radius
+from clearnav.grid.clearance import ClearanceMap
+from clearnav.grid.navmap import ClearanceParams, navigation_map
 from clearnav.maps.scenarios import (
     CLEARANCE_SCENARIOS,
     PAPER_SCENARIOS,
@@ -36,9 +36,11 @@ from clearnav.planning import (
     clearance_astar,
     path_metrics,
     seed_clearance_astar,
-    seed_clearance_map,
     warm_up,
 )
+
+# The paper's world: Manhattan clearance, unknown cells free, the map edge open.
+SEED_POLICY = ClearanceParams(metric="manhattan", unknown="free", border="open")
 
 __all__ = [
     "PAPER_ORDER",
@@ -261,19 +263,20 @@ def paper_table(
     for name in PAPER_ORDER:
         s = get_scenario(name)
         g, start, goal = s.grid, s.start_cell, s.goal_cell
-        t0 = time.perf_counter()
-        cmap = seed_clearance_map(g) if seed else clearance_map(g)
-        clearance_ms = (time.perf_counter() - t0) * 1e3
-        infos.append(_info(s, PAPER_TITLES[name], 0.0, PAPER_SAFE_CELLS, clearance_ms))
+        # The paper benchmarks a point robot (d_min 0); clearnav's mode keeps its
+        # default world policy (unknown and the map edge are obstacles).
+        nav = navigation_map(g, SEED_POLICY if seed else ClearanceParams())
+        cmap = nav.clearance
+        infos.append(_info(s, PAPER_TITLES[name], 0.0, PAPER_SAFE_CELLS, nav.build_ms))
         base: BenchRow | None = None
         for lam in (0.0, *lams):
             query: Callable[[], PlanResult]
             if seed:
                 query = partial(seed_clearance_astar, g, start, goal, weight=lam, clearance=cmap)
             elif lam == 0.0:
-                query = partial(astar, g, start, goal)
+                query = partial(astar, nav, start, goal)
             else:
-                query = partial(clearance_astar, g, start, goal, weight=lam, clearance=cmap)
+                query = partial(clearance_astar, nav, start, goal, weight=lam)
             result, timing = time_repeated(query, repeats=n)
             row = _row(
                 s,
@@ -324,28 +327,22 @@ def scenario_table(
     for name in chosen:
         s = get_scenario(name)
         g, start, goal = s.grid, s.start_cell, s.goal_cell
-        t0 = time.perf_counter()
-        cmap = clearance_map(g)
-        clearance_ms = (time.perf_counter() - t0) * 1e3
+        nav = navigation_map(g, robot_radius_m=s.robot_radius_m or 0.0)
+        cmap = nav.clearance
         if s.robot_radius_m is None:
-            d_min, safe = 0.0, PAPER_SAFE_CELLS
+            safe = PAPER_SAFE_CELLS
         else:
-            d_min = d_min_from_radius(s.robot_radius_m, g.resolution_m)
-            safe = d_min_from_radius(s.robot_radius_m + SAFE_MARGIN_M, g.resolution_m)
-        infos.append(_info(s, PAPER_TITLES.get(name, name), d_min, safe, clearance_ms))
+            safe = (s.robot_radius_m + SAFE_MARGIN_M) / g.resolution_m
+        infos.append(_info(s, PAPER_TITLES.get(name, name), nav.min_clearance_cells, safe,
+                           nav.build_ms))  # fmt: skip
         base: BenchRow | None = None
         runs: list[tuple[float, PenaltyMode | None]] = [(0.0, None)]
         runs += [(lam, mode) for mode in modes for lam in lams]
         for lam, mode in runs:
-            query: Callable[[], PlanResult] = partial(
-                clearance_astar,
-                g,
-                start,
-                goal,
-                weight=lam,
-                min_clearance=d_min,
-                penalty=mode or "path",
-                clearance=cmap,
+            query: Callable[[], PlanResult] = (
+                partial(astar, nav, start, goal)
+                if mode is None
+                else partial(clearance_astar, nav, start, goal, weight=lam, penalty=mode)
             )
             result, timing = time_repeated(query, repeats=n)
             row = _row(
@@ -385,22 +382,14 @@ def lambda_sweep(
     (key,) = _check_names([name])
     s = get_scenario(key)
     g = s.grid
-    cmap = clearance_map(g)
-    d_min = 0.0 if s.robot_radius_m is None else d_min_from_radius(s.robot_radius_m, g.resolution_m)
+    nav = navigation_map(g, robot_radius_m=s.robot_radius_m or 0.0)
+    cmap = nav.clearance
     res = g.resolution_m
     out = []
     for mode in penalties:
         _validate.choice("penalty", mode, ("path", "priority"))
         for lam in _weights("weights", weights):
-            r = clearance_astar(
-                g,
-                s.start_cell,
-                s.goal_cell,
-                weight=lam,
-                min_clearance=d_min,
-                penalty=mode,
-                clearance=cmap,
-            )
+            r = clearance_astar(nav, s.start_cell, s.goal_cell, weight=lam, penalty=mode)
             m = path_metrics(r.path_cells, cmap)
             out.append(
                 SweepPoint(

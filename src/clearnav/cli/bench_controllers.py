@@ -10,8 +10,14 @@ from typing import Any
 
 from clearnav.bench.controllers import PLANNER_NAMES, ControllerRow, controller_table
 from clearnav.cli._common import EXIT_OK, json_safe, plot_dir, print_json
+from clearnav.cli._flags import add_params_file, add_schema_flags, explicit, mark_parser, resolve
 from clearnav.cli.bench_paper import _names
+from clearnav.cli.plan import LIMIT_NAMES
 from clearnav.control import CONTROLLERS
+from clearnav.grid.navmap import ClearanceParams
+from clearnav.planning import PLANNERS, PenaltyParams
+from clearnav.robot.params import RobotParams
+from clearnav.sim import SimParams
 from clearnav.sim.trace import SimTrace
 
 
@@ -23,15 +29,20 @@ def register(sub: Any) -> None:
         "every controller in the simulator, and compare outcomes, clearance and tracking.",
     )
     p.add_argument("--scenarios", type=_names, default=None, metavar="NAME,NAME,...")
-    p.add_argument("--planners", type=_names, default=list(PLANNER_NAMES), metavar="P,P")
-    p.add_argument("--lambda", dest="weight", type=float, default=8.0, metavar="L")
+    p.add_argument("--planners", type=_names, default=list(PLANNER_NAMES), metavar="P,P",
+                   help=f"comma-separated, from {', '.join(PLANNERS)}")  # fmt: skip
     p.add_argument("--controllers", type=_names, default=list(CONTROLLERS), metavar="C,C,...")
-    p.add_argument("--footprint", choices=("exact", "sampled"), default="exact")
-    p.add_argument("--max-time", dest="max_time_s", type=float, default=120.0, metavar="S")
+    add_schema_flags(p, (PenaltyParams,), title="clearance penalty", skip=("penalty",))
+    add_schema_flags(p, (RobotParams,), title="robot (default: each scenario's own robot)",
+                     skip=LIMIT_NAMES)  # fmt: skip
+    add_schema_flags(p, (ClearanceParams,), title="clearance model")
+    add_schema_flags(p, (SimParams,), title="simulation")
+    add_params_file(p)
     group = p.add_mutually_exclusive_group()
     group.add_argument("--json", action="store_true")
     group.add_argument("--csv", action="store_true")
     p.add_argument("--plot", type=_path, default=None, metavar="DIR")
+    mark_parser(p)
     p.set_defaults(run=run)
 
 
@@ -51,7 +62,7 @@ def _text(rows: tuple[ControllerRow, ...]) -> str:
         f"{'contacts':>9}{'min clr m':>10}{'margin m':>9}{'xte mean':>9}{'xte max':>8}"
     )
     lines = [
-        "Closed loop: plan at the robot's d_min (map edge as a wall), follow from the path's "
+        "Closed loop: plan keeping the robot's disc clear (map edge as a wall), follow from the path's "
         "first cell; clearance = robot centre to the nearest obstacle, margin = minus radius.",
         head,
         "-" * len(head),
@@ -73,13 +84,16 @@ def _text(rows: tuple[ControllerRow, ...]) -> str:
 def run(args: argparse.Namespace) -> int:
     folder = plot_dir(args.plot)
     traces: dict[tuple[str, str, str], SimTrace] = {}
+    weight = resolve(args, PenaltyParams).weight
+    radius = resolve(args, RobotParams).radius_m if "robot_radius" in explicit(args) else None
     rows = controller_table(
         args.scenarios,
         planners=args.planners,
-        weight=args.weight,
+        weight=weight,
         controllers=args.controllers,
-        footprint=args.footprint,
-        max_time_s=args.max_time_s,
+        robot_radius_m=radius,
+        clearance=resolve(args, ClearanceParams),
+        sim=resolve(args, SimParams),
         traces=traces if folder is not None else None,
     )
     if args.json:
@@ -95,7 +109,7 @@ def run(args: argparse.Namespace) -> int:
     else:
         print(_text(rows))
     if folder is not None:
-        _figures(rows, traces, folder, args.weight)
+        _figures(rows, traces, folder, weight)
     return EXIT_OK
 
 
@@ -105,7 +119,7 @@ def _figures(
     folder: Any,
     weight: float,
 ) -> None:
-    from clearnav.grid.clearance import clearance_map
+    from clearnav.grid.navmap import navigation_map
     from clearnav.maps import get_scenario
     from clearnav.viz.runs import plot_runs
 
@@ -118,6 +132,6 @@ def _figures(
         if not panels:
             continue
         grid = get_scenario(scenario).grid
-        plot_runs(grid, clearance_map(grid, border_is_obstacle=True), panels,
+        plot_runs(grid, navigation_map(grid).clearance, panels,
                   folder / f"controllers_{scenario}.png",
                   title=f"{scenario}: executed paths by controller")  # fmt: skip

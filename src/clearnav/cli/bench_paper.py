@@ -161,35 +161,32 @@ def emit(table: BenchTable, args: argparse.Namespace, heading: str) -> None:
 
 def write_figures(table: BenchTable, folder: Path, prefix: str) -> list[Path]:
     """Per scenario: map + clearance + every row's path, and the λ trade-off sweep."""
-    from clearnav.bench.tables import lambda_sweep
-    from clearnav.grid.clearance import clearance_map
+    from clearnav.bench.tables import SEED_POLICY, lambda_sweep
+    from clearnav.grid.navmap import navigation_map
     from clearnav.maps import get_scenario
-    from clearnav.planning import astar, clearance_astar, seed_clearance_astar, seed_clearance_map
+    from clearnav.planning import astar, clearance_astar, seed_clearance_astar
     from clearnav.viz import plot_plan, plot_tradeoff
 
     written = []
     for info in table.scenarios:
         s = get_scenario(info.name)
         seed = table.mode == "seed"
-        cmap = seed_clearance_map(s.grid) if seed else clearance_map(s.grid)
+        if seed:
+            nav = navigation_map(s.grid, SEED_POLICY)
+        else:
+            nav = navigation_map(s.grid, robot_radius_m=info.robot_radius_m or 0.0)
+        cmap = nav.clearance
         paths = {}
         for r in table.rows_of(info.name):
             if seed:
                 result = seed_clearance_astar(
                     s.grid, s.start_cell, s.goal_cell, weight=r.weight or 0.0, clearance=cmap
                 )
-            elif r.planner == "astar" and info.d_min == 0.0:
-                result = astar(s.grid, s.start_cell, s.goal_cell)
+            elif r.planner == "astar":
+                result = astar(nav, s.start_cell, s.goal_cell)
             else:
-                result = clearance_astar(
-                    s.grid,
-                    s.start_cell,
-                    s.goal_cell,
-                    weight=r.weight or 0.0,
-                    min_clearance=info.d_min,
-                    penalty=r.penalty or "path",
-                    clearance=cmap,
-                )
+                result = clearance_astar(nav, s.start_cell, s.goal_cell, weight=r.weight or 0.0,
+                                         penalty=r.penalty or "path")  # fmt: skip
             paths[_label(r)] = result
         written.append(
             plot_plan(

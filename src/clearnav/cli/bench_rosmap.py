@@ -22,9 +22,13 @@ from clearnav.bench.rosmap import (
     run_rosmap_bench,
 )
 from clearnav.cli._common import EXIT_OK, UsageError, print_json
+from clearnav.cli._flags import add_params_file, add_schema_flags, mark_parser, resolve
+from clearnav.cli.plan import LIMIT_NAMES
 from clearnav.errors import ParameterError
+from clearnav.grid.navmap import ClearanceParams
 from clearnav.maps import read_rosmap
-from clearnav.planning import PENALTY_MODES, PLANNERS
+from clearnav.planning import PLANNERS, PenaltyParams
+from clearnav.robot.params import RobotParams
 
 
 def register(sub: Any) -> None:
@@ -33,8 +37,8 @@ def register(sub: Any) -> None:
         help="planners on random connected pairs of a ROS map (Nav2 planner benchmark style)",
         description="Draw seeded random start/goal pairs in known-free space where the robot "
         "fits (connected, at least --min-distance-m apart), plan each with every planner and "
-        "λ at the same d_min = radius / resolution, and compare length and clearance. "
-        "Unknown cells are obstacles.",
+        "λ on one navigation map (each keeps the robot's disc plus the safety margin clear "
+        "of obstacle edges), and compare length and clearance.",
     )
     p.add_argument("map", metavar="MAP.yaml", type=Path, help="map_server YAML file")
     p.add_argument("--pairs", type=int, default=100, metavar="N", help="pairs (default 100)")
@@ -45,13 +49,6 @@ def register(sub: Any) -> None:
         default=3.0,
         metavar="M",
         help="least start-goal distance, metres (default 3.0)",
-    )
-    p.add_argument(
-        "--robot-radius",
-        type=float,
-        default=0.2,
-        metavar="M",
-        help="robot radius, metres; d_min = radius / resolution (default 0.2)",
     )
     p.add_argument(
         "--safe-margin-m",
@@ -72,13 +69,12 @@ def register(sub: Any) -> None:
         metavar="LIST",
         help="comma-separated λ >= 0 for clearance-astar (default 8)",
     )
-    p.add_argument(
-        "--penalty",
-        choices=PENALTY_MODES,
-        default="path",
-        help="how clearance-astar applies λ (default path)",
-    )
+    add_schema_flags(p, (PenaltyParams,), title="clearance penalty", skip=("lambda",))
+    add_schema_flags(p, (RobotParams,), title="robot", skip=LIMIT_NAMES)
+    add_schema_flags(p, (ClearanceParams,), title="clearance model")
+    add_params_file(p)
     p.add_argument("--json", action="store_true", help='print {"pairs": [...], "summary": [...]}')
+    mark_parser(p)
     p.set_defaults(run=run)
 
 
@@ -132,11 +128,12 @@ def config_from_args(args: argparse.Namespace) -> RosmapBenchConfig:
             pairs=args.pairs,
             seed=args.seed,
             min_distance_m=args.min_distance_m,
-            robot_radius_m=args.robot_radius,
+            robot_radius_m=resolve(args, RobotParams).radius_m,
             safe_margin_m=args.safe_margin_m,
             planners=planners,
             lambdas=lambdas,
-            penalty=args.penalty,
+            penalty=resolve(args, PenaltyParams).penalty,
+            clearance=resolve(args, ClearanceParams),
         )
     except ParameterError as exc:
         flags = {
@@ -164,8 +161,9 @@ def report_text(report: RosmapReport, wall_s: float) -> str:
     lines = [
         f"rosmap benchmark on {report.map_name} ({report.width}x{report.height} cells, "
         f"{report.resolution_m:g} m/cell): {len(report.pairs)} pairs (seed {cfg.seed}, "
-        f">= {cfg.min_distance_m:g} m apart), robot radius {cfg.robot_radius_m:g} m "
-        f"(d_min {report.d_min_cells:.2f} cells), Safe% at >= {report.safe_clearance_m:g} m, "
+        f">= {cfg.min_distance_m:g} m apart), robot radius {cfg.robot_radius_m:g} m + margin "
+        f"{cfg.clearance.safety_margin_m:g} m ({report.d_min_cells:.2f} cells to obstacle edges), "
+        f"Safe% at >= {report.safe_clearance_m:g} m, "
         f"penalty {cfg.penalty}",
         f"  {report.passable_cells} of {report.free_cells} known-free cells fit the robot; "
         f"clearance map {report.clearance_ms:.1f} ms",

@@ -7,11 +7,11 @@ from pathlib import Path
 from typing import Any
 
 from clearnav.cli._common import EXIT_OK, UsageError
-from clearnav.grid.clearance import clearance_map, d_min_from_radius
+from clearnav.grid.navmap import navigation_map
 from clearnav.maps import get_scenario
 from clearnav.planning import astar, clearance_astar, path_metrics, warm_up
+from clearnav.robot.params import RobotParams
 
-ROBOT_RADIUS_M = 0.2  # the paper's robot
 SAFE_CELLS = 3.0  # the paper's Safe% threshold
 
 
@@ -39,23 +39,24 @@ def run(args: argparse.Namespace) -> int:
     scenario = get_scenario("open-world")
     grid = scenario.grid
     warm_up()
-    # The map edge counts as a wall here: with the paper's open border the
-    # clearance grows towards the edge and a clearance-seeking path runs along it.
-    cmap = clearance_map(grid, border_is_obstacle=True)
-    d_min = d_min_from_radius(ROBOT_RADIUS_M, grid.resolution_m)
+    # The default world: unknown space and the map edge are obstacles, and every
+    # planner keeps the default robot's disc clear of them.
+    robot = RobotParams()
+    nav = navigation_map(grid, robot_radius_m=robot.radius_m)
+    cmap = nav.clearance
     start, goal = scenario.start_cell, scenario.goal_cell
     res = grid.resolution_m
     print(
         f"Open World: {grid.width}x{grid.height} cells at {res:g} m/cell, "
-        f"start {start} -> goal {goal}, robot radius {ROBOT_RADIUS_M:g} m "
-        f"(d_min {d_min:g} cells), exact Euclidean clearance, map edge as a wall"
+        f"start {start} -> goal {goal}, robot radius {robot.radius_m:g} m (kept clear of "
+        f"obstacle edges by every planner), exact Euclidean clearance, map edge as a wall"
     )
     header = f"{'planner':<30}{'length m':>10}{'min clr m':>11}{'mean clr m':>12}{'safe %':>8}"
     print(header + f"{'expansions':>12}{'search ms':>11}")
-    rows = {"A*": astar(grid, start, goal)}
+    rows = {"A*": astar(nav, start, goal)}
     for weight in args.weights:
         rows[f"Clearance A* (λ={weight:g}, path)"] = clearance_astar(
-            grid, start, goal, weight=weight, min_clearance=d_min, clearance=cmap
+            nav, start, goal, weight=weight
         )
     for label, r in rows.items():
         m = path_metrics(r.path_cells, cmap, safe_clearance=SAFE_CELLS)
@@ -71,7 +72,7 @@ def run(args: argparse.Namespace) -> int:
         cmap,
         rows,
         out / "open_world.png",
-        title="Open World: A* hugs obstacles, Clearance A* keeps clear",
+        title="Open World: A* grazes the robot's clearance floor, Clearance A* keeps clear",
         start_cell=start,
         goal_cell=goal,
     )

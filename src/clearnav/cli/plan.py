@@ -7,77 +7,50 @@ from __future__ import annotations
 
 import argparse
 import math
-import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from clearnav.cli._common import EXIT_NO_PATH, EXIT_OK, UsageError, print_json
-from clearnav.grid.clearance import (
-    METRICS,
-    ClearanceMap,
-    Metric,
-    clearance_map,
-    d_min_from_radius,
+from clearnav.cli._flags import (
+    add_params_file,
+    add_schema_flags,
+    explicit,
+    given_value,
+    mark_parser,
+    resolve,
 )
-from clearnav.grid.occupancy import UNKNOWN_POLICIES, OccupancyGrid, UnknownPolicy
+from clearnav.errors import InsufficientClearanceError
+from clearnav.grid.navmap import ClearanceParams, NavigationMap, navigation_map
+from clearnav.grid.occupancy import OccupancyGrid
 from clearnav.maps import load_map
+from clearnav.params import specs
 from clearnav.planning import (
-    HEURISTICS,
-    PENALTY_MODES,
     PLANNERS,
+    PenaltyParams,
     PlanResult,
+    SearchParams,
     path_metrics,
-    seed_clearance_astar,
-    seed_clearance_map,
+    plan,
     warm_up,
 )
+from clearnav.robot.params import DiffDriveLimits, RobotParams
 
-DEFAULT_LAMBDA = 8.0  # the paper's recommended λ
+# The parameter objects a planning command reads, in the order of its --help.
+PLAN_PARAMS: tuple[type, ...] = (SearchParams, PenaltyParams, ClearanceParams, RobotParams)
 
 
-def add_planner_options(p: argparse.ArgumentParser) -> None:
+# The base's limits matter to the simulator only, not to a planning command.
+LIMIT_NAMES = tuple(s.public for s in specs(DiffDriveLimits))
+
+
+def add_planner_options(p: argparse.ArgumentParser, *, robot: bool = True) -> None:
     """Planner flags shared by ``plan`` and the commands that plan (simulate, bench)."""
-    p.add_argument("--planner", choices=sorted(PLANNERS), default="clearance-astar")
-    p.add_argument(
-        "--lambda",
-        dest="weight",
-        type=float,
-        default=None,
-        metavar="L",
-        help=f"Clearance A* penalty weight λ (default {DEFAULT_LAMBDA:g})",
-    )
-    group = p.add_mutually_exclusive_group()
-    group.add_argument(
-        "--d-min",
-        dest="d_min",
-        type=float,
-        default=None,
-        metavar="CELLS",
-        help="minimum clearance in cells: closer cells are impassable (default 0)",
-    )
-    group.add_argument(
-        "--robot-radius",
-        dest="robot_radius",
-        type=float,
-        default=None,
-        metavar="M",
-        help="robot radius in metres; sets d-min = radius / resolution",
-    )
-    p.add_argument("--penalty", choices=PENALTY_MODES, default=None)
-    p.add_argument("--clearance", choices=METRICS, default=None, help="distance metric")
-    p.add_argument("--border-obstacle", action="store_true", help="treat the map edge as a wall")
-    p.add_argument("--connectivity", type=int, choices=(4, 8), default=8)
-    p.add_argument("--corner-cutting", action="store_true", help="allow diagonals past corners")
-    p.add_argument("--heuristic", choices=HEURISTICS, default=None)
-    p.add_argument("--unknown", choices=UNKNOWN_POLICIES, default=None)
-    p.add_argument("--max-expansions", type=int, default=None, metavar="N")
-    p.add_argument(
-        "--compat",
-        choices=("seed",),
-        default=None,
-        help="reproduce the paper's planner bit for bit (Manhattan clearance, f-only penalty)",
-    )
+    add_schema_flags(p, (SearchParams,), title="search")
+    add_schema_flags(p, (PenaltyParams,), title="clearance penalty (clearance-astar)")
+    add_schema_flags(p, (ClearanceParams,), title="clearance model")
+    if robot:
+        add_schema_flags(p, (RobotParams,), title="robot", skip=LIMIT_NAMES)
 
 
 def register(sub: Any) -> None:
@@ -85,30 +58,50 @@ def register(sub: Any) -> None:
         "plan",
         help="plan a path on a map",
         description="Plan one path. MAP is a map_server YAML, a MovingAI .map, an image, "
-        "a .npy bool array or scenario:NAME.",
+        "a .npy bool array or scenario:NAME. Every planner keeps the robot's whole disc "
+        "(--robot-radius, measured to obstacle edges) clear of obstacles; --d-min CELLS "
+        "instead sets the paper's literal floor on the centre-to-centre clearance.",
     )
     p.add_argument("map", metavar="MAP")
     p.add_argument("--start", nargs=2, type=float, required=True, metavar=("X", "Y"))
     p.add_argument("--goal", nargs=2, type=float, required=True, metavar=("X", "Y"))
     p.add_argument("--world", action="store_true", help="X Y are metres in the map frame")
     add_planner_options(p)
+    add_params_file(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--plot", type=Path, default=None, metavar="FILE.png")
+    mark_parser(p)
     p.set_defaults(run=run)
 
 
 @dataclass(frozen=True)
-class PlanOutcome:
-    """A query's result with the clearance map used to judge it."""
+class PlanConfig:
+    """The parameter objects of one planning command."""
 
-    grid: OccupancyGrid
+    search: SearchParams
+    penalty: PenaltyParams
+    clearance: ClearanceParams
+    robot: RobotParams
+
+
+@dataclass(frozen=True)
+class PlanOutcome:
+    """A query's result with the navigation map used to plan and judge it."""
+
+    nav: NavigationMap
+    config: PlanConfig
     start: tuple[int, int]
     goal: tuple[int, int]
     result: PlanResult
-    clearance: ClearanceMap
-    clearance_ms: float
-    weight: float | None
-    d_min: float
+
+    @property
+    def grid(self) -> OccupancyGrid:
+        return self.nav.grid
+
+    @property
+    def weight(self) -> float | None:
+        """λ when the planner has a penalty, else None."""
+        return self.config.penalty.weight if PLANNERS[self.config.search.planner].penalty else None
 
 
 def to_cell(grid: OccupancyGrid, xy: list[float], world: bool, name: str) -> tuple[int, int]:
@@ -121,116 +114,87 @@ def to_cell(grid: OccupancyGrid, xy: list[float], world: bool, name: str) -> tup
     return (int(x), int(y))
 
 
+# What --compat seed fixes, as (public name, the only value it allows).
+_SEED_FIXED = {"penalty": "priority", "clearance": "manhattan", "unknown": "free",
+               "border": "open", "connectivity": 8, "corner_cutting": False,
+               "heuristic": "euclidean"}  # fmt: skip
+
+
+def plan_config(args: argparse.Namespace) -> PlanConfig:
+    """The parameter objects from the flags and the --params file; refuses flags that do not apply."""
+    search = resolve(args, SearchParams)
+    info = PLANNERS[search.planner]
+    given = explicit(args)
+    if not info.penalty:
+        stray = [f"--{n}" for n in ("lambda", "penalty") if n in given]
+        if stray:
+            raise UsageError(
+                f"{', '.join(stray)} applies to --planner clearance-astar only (every planner "
+                "keeps the robot's clearance floor; --lambda 0 gives plain A* costs)"
+            )
+    if not info.heuristic and "heuristic" in given:
+        raise UsageError(f"--heuristic does not apply to --planner {search.planner}")
+    if search.compat == "seed":
+        if search.planner not in ("astar", "clearance-astar"):
+            raise UsageError("--compat seed reproduces astar and clearance-astar only")
+        bad = [f"--{n.replace('_', '-')}" for n, fixed in _SEED_FIXED.items()
+               if n in given and given_value(args, n) != fixed]  # fmt: skip
+        if bad:
+            raise UsageError(
+                "--compat seed fixes the paper's semantics; it cannot be combined with "
+                f"{', '.join(bad)}"
+            )
+        clearance = resolve(args, ClearanceParams, clearance="manhattan", unknown="free",
+                            border="open")  # fmt: skip
+        penalty = resolve(args, PenaltyParams, penalty="priority")
+    else:
+        clearance = resolve(args, ClearanceParams)
+        penalty = resolve(args, PenaltyParams)
+    return PlanConfig(search, penalty, clearance, resolve(args, RobotParams))
+
+
+def build_navmap(grid: OccupancyGrid, config: PlanConfig) -> NavigationMap:
+    """The navigation map of a command: its policy, the robot's radius (or the seed's floor)."""
+    clearance = config.clearance
+    if config.search.compat == "seed" and clearance.d_min is None:
+        # The paper's d_min = radius / resolution, on its centre-to-centre Manhattan map.
+        d_min = config.robot.radius_m / grid.resolution_m
+        clearance = ClearanceParams(metric=clearance.metric, unknown=clearance.unknown,
+                                    border=clearance.border, d_min=d_min)  # fmt: skip
+    return navigation_map(grid, clearance, robot_radius_m=config.robot.radius_m)
+
+
 def plan_from_args(args: argparse.Namespace, grid: OccupancyGrid) -> PlanOutcome:
     """Run the query the planner flags describe; validation errors propagate."""
+    config = plan_config(args)
     start = to_cell(grid, args.start, args.world, "start")
     goal = to_cell(grid, args.goal, args.world, "goal")
-    clearance_planner = args.planner == "clearance-astar"
-    if not clearance_planner:
-        for flag, value in (
-            ("--lambda", args.weight),
-            ("--d-min", args.d_min),
-            ("--robot-radius", args.robot_radius),
-            ("--penalty", args.penalty),
-        ):
-            if value is not None:
-                raise UsageError(
-                    f"{flag} applies to --planner clearance-astar only "
-                    f"(use it with --lambda 0 for plain A* with a clearance limit)"
-                )
-    d_min = 0.0
-    if args.d_min is not None:
-        d_min = args.d_min
-    elif args.robot_radius is not None:
-        d_min = d_min_from_radius(args.robot_radius, grid.resolution_m)
-    weight = (DEFAULT_LAMBDA if args.weight is None else args.weight) if clearance_planner else None
-
-    if args.compat == "seed":
-        return _plan_seed(args, grid, start, goal, weight, d_min)
-
-    unknown: UnknownPolicy = args.unknown or "obstacle"
-    metric: Metric = args.clearance or "euclidean"
+    nav = build_navmap(grid, config)
     warm_up()
-    t0 = time.perf_counter()
-    cmap = clearance_map(
-        grid, metric=metric, unknown=unknown, border_is_obstacle=args.border_obstacle
-    )
-    clearance_ms = (time.perf_counter() - t0) * 1e3
-    common: dict[str, Any] = {
-        "connectivity": args.connectivity,
-        "corner_cutting": args.corner_cutting,
-        "unknown": unknown,
-        "max_expansions": args.max_expansions,
-    }
-    if args.planner not in ("dijkstra", "bfs"):
-        common["heuristic"] = args.heuristic
-    elif args.heuristic is not None:
-        raise UsageError(f"--heuristic does not apply to --planner {args.planner}")
-    if clearance_planner:
-        result = PLANNERS[args.planner](
-            grid,
-            start,
-            goal,
-            weight=weight,
-            min_clearance=d_min,
-            penalty=args.penalty or "path",
-            clearance=cmap,
-            **common,
-        )
-    else:
-        result = PLANNERS[args.planner](grid, start, goal, **common)
-    return PlanOutcome(grid, start, goal, result, cmap, clearance_ms, weight, d_min)
-
-
-def _plan_seed(
-    args: argparse.Namespace,
-    grid: OccupancyGrid,
-    start: tuple[int, int],
-    goal: tuple[int, int],
-    weight: float | None,
-    d_min: float,
-) -> PlanOutcome:
-    if args.planner not in ("astar", "clearance-astar"):
-        raise UsageError("--compat seed reproduces astar and clearance-astar only")
-    conflicts = {
-        "--penalty": args.penalty not in (None, "priority"),
-        "--clearance": args.clearance not in (None, "manhattan"),
-        "--unknown": args.unknown not in (None, "free"),
-        "--connectivity": args.connectivity != 8,
-        "--corner-cutting": args.corner_cutting,
-        "--heuristic": args.heuristic not in (None, "euclidean"),
-        "--border-obstacle": args.border_obstacle,
-    }
-    bad = [flag for flag, clash in conflicts.items() if clash]
-    if bad:
+    try:
+        result = plan(nav, start, goal, search=config.search, penalty=config.penalty)
+    except InsufficientClearanceError as exc:
+        if nav.floor_to != "edges":
+            raise
         raise UsageError(
-            f"--compat seed fixes the paper's semantics; it cannot be combined with {', '.join(bad)}"
-        )
-    warm_up()
-    t0 = time.perf_counter()
-    cmap = seed_clearance_map(grid)
-    clearance_ms = (time.perf_counter() - t0) * 1e3
-    result = seed_clearance_astar(
-        grid,
-        start,
-        goal,
-        weight=weight or 0.0,
-        min_clearance=d_min,
-        clearance=cmap,
-        max_expansions=args.max_expansions,
-    )
-    return PlanOutcome(grid, start, goal, result, cmap, clearance_ms, weight, d_min)
+            f"{exc}; the robot does not fit there (--robot-radius 0 --safety-margin 0 plans "
+            "for a point, --border open treats the map edge as open space)"
+        ) from None
+    return PlanOutcome(nav, config, start, goal, result)
 
 
 def outcome_json(o: PlanOutcome) -> dict[str, Any]:
     r = o.result
-    m = path_metrics(r.path_cells, o.clearance)
+    m = path_metrics(r.path_cells, o.nav.clearance)
     res = o.grid.resolution_m
     return {
         "status": r.status.value,
         "planner": r.planner,
         "lambda": o.weight,
-        "d_min": o.d_min,
+        "d_min": o.nav.min_clearance_cells,
+        "floor_to": o.nav.floor_to,
+        "robot_radius_m": o.nav.robot_radius_m,
+        "border": "obstacle" if o.nav.border_is_obstacle else "open",
         "start": list(o.start),
         "goal": list(o.goal),
         "path": r.path_cells.tolist(),
@@ -241,8 +205,8 @@ def outcome_json(o: PlanOutcome) -> dict[str, Any]:
         "optimal": r.optimal,
         "expansions": r.expansions,
         "time_ms": r.time_ms,
-        "clearance_ms": o.clearance_ms,
-        "clearance_metric": o.clearance.metric,
+        "clearance_ms": o.nav.build_ms,
+        "clearance_metric": o.nav.clearance.metric,
         "min_clearance": m.min_clearance,
         "mean_clearance": m.mean_clearance,
         "min_clearance_m": m.min_clearance * res,
@@ -259,25 +223,33 @@ def outcome_json(o: PlanOutcome) -> dict[str, Any]:
 
 def outcome_text(o: PlanOutcome) -> str:
     r = o.result
-    m = path_metrics(r.path_cells, o.clearance)
+    m = path_metrics(r.path_cells, o.nav.clearance)
     lam = "" if o.weight is None else f" λ={o.weight:g}"
     lines = [
         f"{r.planner}{lam} on {o.grid.name or 'map'} ({o.grid.width}x{o.grid.height}, "
         f"{o.grid.resolution_m:g} m/cell): {r.status.value}",
-        f"  start {o.start} -> goal {o.goal}",
+        f"  start {o.start} -> goal {o.goal}; {_floor_text(o.nav)}",
     ]
     if r.found:
         lines += [
             f"  length {r.length_cells:.2f} cells = {r.length_m:.2f} m, cost {r.cost:.2f}, "
             f"{len(r.path_cells)} cells",
-            f"  clearance ({o.clearance.metric}) min {m.min_clearance:.2f} mean "
+            f"  clearance ({o.nav.clearance.metric}) min {m.min_clearance:.2f} mean "
             f"{m.mean_clearance:.2f} cells, safe (>= 3 cells) {100 * m.safe_fraction:.1f}%",
         ]
     lines.append(
         f"  {r.expansions} expansions, search {r.time_ms:.3f} ms, "
-        f"distance map {o.clearance_ms:.3f} ms"
+        f"distance map {o.nav.build_ms:.3f} ms"
     )
     return "\n".join(lines)
+
+
+def _floor_text(nav: NavigationMap) -> str:
+    border = "map edge is a wall" if nav.border_is_obstacle else "map edge is open"
+    if nav.floor_to == "edges":
+        return (f"robot radius {nav.robot_radius_m:g} m + margin {nav.params.safety_margin_m:g} m "
+                f"= {nav.min_clearance_cells:.3g} cells to obstacle edges; {border}")  # fmt: skip
+    return f"d_min {nav.min_clearance_cells:g} cells between cell centres; {border}"
 
 
 def run(args: argparse.Namespace) -> int:
@@ -297,7 +269,7 @@ def run(args: argparse.Namespace) -> int:
         )
         plot_plan(
             grid,
-            outcome.clearance,
+            outcome.nav.clearance,
             {label: outcome.result},
             args.plot,
             start_cell=outcome.start,

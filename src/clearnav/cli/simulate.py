@@ -16,15 +16,13 @@ from typing import Any
 import numpy as np
 
 from clearnav.cli._common import EXIT_NO_PATH, EXIT_OK, UsageError, print_json
-from clearnav.cli.plan import add_planner_options, outcome_json, plan_from_args
-from clearnav.control import CONTROLLERS, make_controller
-from clearnav.grid.clearance import ClearanceMap, clearance_map
-from clearnav.grid.occupancy import OccupancyGrid
+from clearnav.cli._flags import add_params_file, add_schema_flags, mark_parser, resolve
+from clearnav.cli.plan import PlanOutcome, add_planner_options, outcome_json, plan_from_args
+from clearnav.control import ControllerChoice, make_controller
+from clearnav.grid.navmap import NavigationMap
 from clearnav.maps import load_map
-from clearnav.robot import ExactFootprint, RobotState
+from clearnav.robot import RobotParams, RobotState
 from clearnav.sim import SimParams, SimResult, simulate
-
-DEFAULT_RADIUS_M = 0.2  # the paper's robot
 
 
 def register(sub: Any) -> None:
@@ -32,23 +30,24 @@ def register(sub: Any) -> None:
         "simulate",
         help="plan and follow the path with a differential-drive robot",
         description="Plan a path, follow it in the simulator with a controller, report the "
-        "outcome. MAP as for plan.",
+        "outcome. MAP as for plan. The planner, the controller and the simulator share one "
+        "navigation map and one robot radius.",
     )
     p.add_argument("map", metavar="MAP")
     p.add_argument("--start", nargs="+", type=float, required=True, metavar="X Y [YAW]",
                    help="start position (and heading in radians; default along the path)")  # fmt: skip
     p.add_argument("--goal", nargs=2, type=float, required=True, metavar=("X", "Y"))
     p.add_argument("--world", action="store_true", help="X Y are metres in the map frame")
-    add_planner_options(p)
-    p.add_argument("--controller", choices=sorted(CONTROLLERS), default="regulated")
-    p.add_argument("--footprint", choices=("exact", "sampled"), default="exact")
-    p.add_argument("--max-time", dest="max_time_s", type=float, default=120.0, metavar="S")
-    p.add_argument("--dt", dest="dt_s", type=float, default=0.05, metavar="S",
-                   help="simulation step, seconds (default 0.05 = 20 Hz)")  # fmt: skip
+    add_planner_options(p, robot=False)
+    add_schema_flags(p, (RobotParams,), title="robot")
+    add_schema_flags(p, (ControllerChoice,), title="controller")
+    add_schema_flags(p, (SimParams,), title="simulation")
+    add_params_file(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--plot", type=Path, default=None, metavar="FILE.png")
     p.add_argument("--animate", type=Path, default=None, metavar="FILE.gif|.mp4")
     p.add_argument("--bag", type=Path, default=None, metavar="DIR", help="write a rosbag2 (MCAP)")
+    mark_parser(p)
     p.set_defaults(run=run)
 
 
@@ -76,9 +75,7 @@ def _start_yaw(args: argparse.Namespace, path: np.ndarray) -> float:
     return 0.0
 
 
-def _start_point(
-    grid: OccupancyGrid, args: argparse.Namespace, path: np.ndarray
-) -> tuple[float, float]:
+def _start_point(args: argparse.Namespace, path: np.ndarray) -> tuple[float, float]:
     if args.world:
         return float(args.start[0]), float(args.start[1])
     return float(path[0, 0]), float(path[0, 1])
@@ -89,50 +86,38 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(f"--start takes X Y or X Y YAW, got {len(args.start)} numbers")
     _check_outputs(args)
     grid = load_map(args.map)
-    if args.d_min is None and args.robot_radius is None:
-        args.robot_radius = DEFAULT_RADIUS_M
-    radius = DEFAULT_RADIUS_M if args.robot_radius is None else args.robot_radius
-    plan_args = argparse.Namespace(**{**vars(args), "start": args.start[:2]})
-    if args.planner != "clearance-astar":
-        # Plain planners take no clearance flags; the robot radius still sizes the footprint.
-        plan_args.robot_radius = None
-        plan_args.d_min = None
-    planned = plan_from_args(plan_args, grid)
-    params = SimParams(
-        dt_s=args.dt_s,
-        max_time_s=args.max_time_s,
-        robot_radius_m=radius,
-        footprint=args.footprint,
-    )
+    sim_params = resolve(args, SimParams)
+    controller_name = resolve(args, ControllerChoice).controller
+    planned = plan_from_args(argparse.Namespace(**{**vars(args), "start": args.start[:2]}), grid)
+    nav = planned.nav
+    robot = planned.config.robot
     result: SimResult | None = None
     if planned.result.found:
         path = planned.result.path_world_m
-        x_m, y_m = _start_point(grid, args, path)
+        x_m, y_m = _start_point(args, path)
         start = RobotState(x_m=x_m, y_m=y_m, yaw_rad=_start_yaw(args, path))
-        cmap = clearance_map(grid, unknown=args.unknown or "obstacle",
-                             border_is_obstacle=args.border_obstacle)  # fmt: skip
-        controller = make_controller(args.controller, grid=grid, clearance=cmap)
-        result = simulate(grid, path, controller, start, params=params, clearance=cmap)
-    report = _report(args, planned, result, radius)
+        controller = make_controller(controller_name, world=nav)
+        result = simulate(nav, path, controller, start, robot=robot, params=sim_params)
+    report = _report(controller_name, sim_params, planned, result)
     if args.json:
         print_json(report)
     else:
         print(_text(report))
     if result is not None:
-        _write_outputs(args, grid, result, radius, cmap)
+        _write_outputs(args, nav, result, controller_name)
     return EXIT_OK if report["outcome"] == "reached" else EXIT_NO_PATH
 
 
 def _report(
-    args: argparse.Namespace, planned: Any, result: SimResult | None, radius: float
+    controller: str, p: SimParams, planned: PlanOutcome, result: SimResult | None
 ) -> dict[str, Any]:
     plan = outcome_json(planned)
     plan.pop("path_world", None)
     base: dict[str, Any] = {
-        "controller": args.controller,
-        "robot_radius_m": radius,
-        "footprint": args.footprint,
-        "dt_s": args.dt_s,
+        "controller": controller,
+        "robot_radius_m": planned.nav.robot_radius_m,
+        "footprint": p.footprint,
+        "dt_s": p.dt_s,
         "plan": plan,
     }
     if result is None:
@@ -168,26 +153,21 @@ def _text(r: dict[str, Any]) -> str:
 
 
 def _write_outputs(
-    args: argparse.Namespace,
-    grid: OccupancyGrid,
-    result: SimResult,
-    radius: float,
-    cmap: ClearanceMap,
+    args: argparse.Namespace, nav: NavigationMap, result: SimResult, controller: str
 ) -> None:
     trace = result.trace
+    radius = nav.robot_radius_m
     if args.plot is not None or args.animate is not None:
         from clearnav.viz.animation import animate_run, plot_run
 
-        title = f"{args.controller}: {result.outcome.value} in {result.time_s:.1f} s"
+        title = f"{controller}: {result.outcome.value} in {result.time_s:.1f} s"
         if args.plot is not None:
-            exact = ExactFootprint(grid, radius, clearance=cmap)
-            clear = np.array([exact.clearance_m(float(x), float(y))
-                              for x, y in zip(trace.x_m, trace.y_m, strict=True)])  # fmt: skip
-            plot_run(grid, cmap, trace, args.plot, robot_radius_m=radius,
-                     executed_clearance_m=clear, title=title)  # fmt: skip
+            plot_run(nav.grid, nav.clearance, trace, args.plot, robot_radius_m=radius,
+                     executed_clearance_m=result.clearance_m, title=title)  # fmt: skip
         if args.animate is not None:
-            animate_run(grid, cmap, trace, args.animate, robot_radius_m=radius, title=title)
+            animate_run(nav.grid, nav.clearance, trace, args.animate, robot_radius_m=radius,
+                        title=title)  # fmt: skip
     if args.bag is not None:
         from clearnav.record import write_rosbag
 
-        write_rosbag(args.bag, grid, trace, robot_radius_m=radius)
+        write_rosbag(args.bag, nav.grid, trace, robot_radius_m=radius)

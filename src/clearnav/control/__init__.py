@@ -13,7 +13,13 @@ from clearnav.control.adaptive import AdaptiveParams, AdaptivePurePursuit, path_
 from clearnav.control.base import Controller, ControlOutput
 from clearnav.control.paper import PaperFollower, PaperFollowerParams
 from clearnav.control.pure_pursuit import PurePursuit, PurePursuitParams, pursuit_curvature
-from clearnav.control.registry import CONTROLLER_PARAMS, CONTROLLERS, make_controller
+from clearnav.control.registry import (
+    CONTROLLER_PARAMS,
+    CONTROLLERS,
+    ControllerChoice,
+    ControllerName,
+    make_controller,
+)
 from clearnav.control.regulated import RegulatedParams, RegulatedPurePursuit
 
 __all__ = [
@@ -23,6 +29,8 @@ __all__ = [
     "AdaptivePurePursuit",
     "ControlOutput",
     "Controller",
+    "ControllerChoice",
+    "ControllerName",
     "PaperFollower",
     "PaperFollowerParams",
     "PurePursuit",

@@ -33,11 +33,11 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from clearnav import _validate
 from clearnav.control._path import PathTracker, carrot_on_circle, distance_to_goal, to_robot_frame
 from clearnav.control.base import STOP, ControlOutput, point_tuple
 from clearnav.control.pure_pursuit import pursuit_curvature
 from clearnav.errors import ParameterError
+from clearnav.params import check, param
 from clearnav.robot.state import RobotState, VelocityCommand
 
 __all__ = ["AdaptiveParams", "AdaptivePurePursuit", "path_curvature_ahead"]
@@ -45,41 +45,29 @@ __all__ = ["AdaptiveParams", "AdaptivePurePursuit", "path_curvature_ahead"]
 
 @dataclass(frozen=True, kw_only=True)
 class AdaptiveParams:
-    """Adaptive pure pursuit parameters.
+    """Adaptive pure pursuit parameters."""
 
-    Attributes
-    ----------
-    desired_speed_mps : float
-        Cruise speed, m/s.
-    min_lookahead_m, max_lookahead_m : float
-        Bounds of the lookahead distance, metres (min <= max).
-    lookahead_time_s : float
-        ``k_v``: seconds of travel added to ``min_lookahead_m``.
-    curvature_gain_m : float
-        ``k_κ``: how strongly path curvature (1/m) shortens the lookahead, metres.
-    curvature_spacing_m : float
-        ``h``: spacing of the three points of each Menger curvature estimate, metres.
-    max_omega_radps : float
-        Yaw rate above which the speed is lowered to keep the arc, rad/s.
-    goal_tolerance_m : float
-        Distance to the last path point at which the goal counts as reached, metres.
-    """
-
-    desired_speed_mps: float = 0.5
-    min_lookahead_m: float = 0.3
-    max_lookahead_m: float = 0.9
-    lookahead_time_s: float = 1.0
-    curvature_gain_m: float = 0.5
-    curvature_spacing_m: float = 0.25
-    max_omega_radps: float = 1.8
-    goal_tolerance_m: float = 0.25
+    desired_speed_mps: float = param(0.5, unit="m/s", gt=0.0, help="cruise speed")
+    min_lookahead_m: float = param(0.3, unit="m", gt=0.0, help="lookahead floor")
+    max_lookahead_m: float = param(0.9, unit="m", gt=0.0, help="lookahead cap")
+    lookahead_time_s: float = param(
+        1.0, unit="s", ge=0.0, help="k_v: seconds of travel added to the lookahead floor"
+    )
+    curvature_gain_m: float = param(
+        0.5, unit="m", ge=0.0, help="k_κ: how strongly path curvature shortens the lookahead"
+    )
+    curvature_spacing_m: float = param(
+        0.25, unit="m", gt=0.0, help="h: spacing of the points of each Menger curvature estimate"
+    )
+    max_omega_radps: float = param(
+        1.8, unit="rad/s", gt=0.0, help="yaw rate above which the speed is lowered to keep the arc"
+    )
+    goal_tolerance_m: float = param(
+        0.25, unit="m", gt=0.0, help="goal reached this close to the last path point"
+    )
 
     def __post_init__(self) -> None:
-        for name in ("desired_speed_mps", "min_lookahead_m", "max_lookahead_m",
-                     "curvature_spacing_m", "max_omega_radps", "goal_tolerance_m"):  # fmt: skip
-            object.__setattr__(self, name, _validate.positive(name, getattr(self, name)))
-        for name in ("lookahead_time_s", "curvature_gain_m"):
-            object.__setattr__(self, name, _validate.non_negative(name, getattr(self, name)))
+        check(self)
         if self.min_lookahead_m > self.max_lookahead_m:
             raise ParameterError(
                 f"min_lookahead_m ({self.min_lookahead_m!r}) must be <= max_lookahead_m "

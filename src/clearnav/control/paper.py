@@ -14,10 +14,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from clearnav import _validate
 from clearnav.control._path import as_path, distance_to_goal
 from clearnav.control.base import STOP, ControlOutput, point_tuple
-from clearnav.errors import ParameterError
+from clearnav.params import check, param
 from clearnav.robot.state import RobotState, VelocityCommand, wrap_angle
 
 __all__ = ["PaperFollower", "PaperFollowerParams"]
@@ -25,39 +24,25 @@ __all__ = ["PaperFollower", "PaperFollowerParams"]
 
 @dataclass(frozen=True, kw_only=True)
 class PaperFollowerParams:
-    """The paper's follower parameters (its ``path_follower_node`` values).
+    """The paper's follower parameters (its ``path_follower_node`` values)."""
 
-    Attributes
-    ----------
-    lookahead_m : float
-        Carrot distance, metres: the first path point at least this far away.
-    max_speed_mps : float
-        ``v_max`` in ``v = v_max·(1 − speed_drop·|e|/π)``, m/s.
-    speed_drop : float
-        Fraction of ``v_max`` lost at a heading error of π (in [0, 1]).
-    heading_gain_per_s : float
-        ``k`` in ``ω = k·e``, 1/s.
-    max_omega_radps : float
-        Yaw-rate clamp, rad/s.
-    goal_tolerance_m : float
-        Distance to the last path point at which the goal counts as reached, metres.
-    """
-
-    lookahead_m: float = 0.6
-    max_speed_mps: float = 0.6
-    speed_drop: float = 0.6
-    heading_gain_per_s: float = 1.8
-    max_omega_radps: float = 1.2
-    goal_tolerance_m: float = 0.35
+    lookahead_m: float = param(
+        0.6, unit="m", gt=0.0, help="carrot distance: the first path point at least this far"
+    )
+    max_speed_mps: float = param(
+        0.6, unit="m/s", gt=0.0, help="v_max in v = v_max·(1 − speed_drop·|e|/π)"
+    )
+    speed_drop: float = param(
+        0.6, ge=0.0, le=1.0, help="fraction of v_max lost at a heading error of π"
+    )
+    heading_gain_per_s: float = param(1.8, unit="1/s", gt=0.0, help="k in ω = k·e")
+    max_omega_radps: float = param(1.2, unit="rad/s", gt=0.0, help="yaw-rate clamp")
+    goal_tolerance_m: float = param(
+        0.35, unit="m", gt=0.0, help="goal reached this close to the last path point"
+    )
 
     def __post_init__(self) -> None:
-        for name in ("lookahead_m", "max_speed_mps", "heading_gain_per_s", "max_omega_radps",
-                     "goal_tolerance_m"):  # fmt: skip
-            object.__setattr__(self, name, _validate.positive(name, getattr(self, name)))
-        drop = _validate.non_negative("speed_drop", self.speed_drop)
-        if drop > 1.0:
-            raise ParameterError(f"speed_drop must be in [0, 1], got {self.speed_drop!r}")
-        object.__setattr__(self, "speed_drop", drop)
+        check(self)
 
 
 class PaperFollower:

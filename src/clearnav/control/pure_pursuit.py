@@ -13,9 +13,9 @@ from dataclasses import dataclass
 
 from numpy.typing import ArrayLike
 
-from clearnav import _validate
 from clearnav.control._path import PathTracker, carrot_on_circle, distance_to_goal, to_robot_frame
 from clearnav.control.base import STOP, ControlOutput, point_tuple
+from clearnav.params import check, param
 from clearnav.robot.state import RobotState, VelocityCommand
 
 __all__ = ["PurePursuit", "PurePursuitParams", "pursuit_curvature"]
@@ -23,25 +23,18 @@ __all__ = ["PurePursuit", "PurePursuitParams", "pursuit_curvature"]
 
 @dataclass(frozen=True, kw_only=True)
 class PurePursuitParams:
-    """Pure pursuit parameters.
+    """Pure pursuit parameters."""
 
-    Attributes
-    ----------
-    lookahead_m : float
-        Radius L of the lookahead circle, metres (Nav2's ``lookahead_dist`` default).
-    desired_speed_mps : float
-        Constant forward speed, m/s.
-    goal_tolerance_m : float
-        Distance to the last path point at which the goal counts as reached, metres.
-    """
-
-    lookahead_m: float = 0.6
-    desired_speed_mps: float = 0.5
-    goal_tolerance_m: float = 0.25
+    lookahead_m: float = param(
+        0.6, unit="m", gt=0.0, help="radius L of the lookahead circle (Nav2's lookahead_dist)"
+    )
+    desired_speed_mps: float = param(0.5, unit="m/s", gt=0.0, help="constant forward speed")
+    goal_tolerance_m: float = param(
+        0.25, unit="m", gt=0.0, help="goal reached this close to the last path point"
+    )
 
     def __post_init__(self) -> None:
-        for name in ("lookahead_m", "desired_speed_mps", "goal_tolerance_m"):
-            object.__setattr__(self, name, _validate.positive(name, getattr(self, name)))
+        check(self)
 
 
 def pursuit_curvature(x_local_m: float, y_local_m: float) -> float:

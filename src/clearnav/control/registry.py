@@ -1,10 +1,11 @@
-"""Controllers by name: :data:`CONTROLLERS` and :func:`make_controller`."""
+"""Controllers by name: :data:`CONTROLLERS`, :data:`CONTROLLER_PARAMS` and :func:`make_controller`."""
 
 from __future__ import annotations
 
 import dataclasses
 from collections.abc import Callable
-from typing import Any
+from dataclasses import dataclass
+from typing import Any, Literal
 
 from clearnav.control.adaptive import AdaptiveParams, AdaptivePurePursuit
 from clearnav.control.base import Controller
@@ -12,36 +13,27 @@ from clearnav.control.paper import PaperFollower, PaperFollowerParams
 from clearnav.control.pure_pursuit import PurePursuit, PurePursuitParams
 from clearnav.control.regulated import RegulatedParams, RegulatedPurePursuit
 from clearnav.errors import ParameterError
-from clearnav.grid.clearance import ClearanceMap
-from clearnav.grid.occupancy import OccupancyGrid
+from clearnav.grid.navmap import NavigationMap
+from clearnav.params import check, param
 
-__all__ = ["CONTROLLERS", "CONTROLLER_PARAMS", "make_controller"]
+__all__ = ["CONTROLLERS", "CONTROLLER_PARAMS", "ControllerChoice", "ControllerName",
+           "make_controller"]  # fmt: skip
 
-Factory = Callable[[OccupancyGrid | None, ClearanceMap | None, dict[str, Any]], Controller]
+ControllerName = Literal["paper", "pure-pursuit", "adaptive", "regulated"]
 
-
-def _paper(_g: OccupancyGrid | None, _c: ClearanceMap | None, kw: dict[str, Any]) -> Controller:
-    return PaperFollower(PaperFollowerParams(**kw))
-
-
-def _pure(_g: OccupancyGrid | None, _c: ClearanceMap | None, kw: dict[str, Any]) -> Controller:
-    return PurePursuit(PurePursuitParams(**kw))
+Factory = Callable[[NavigationMap | None, Any], Controller]
 
 
-def _adaptive(_g: OccupancyGrid | None, _c: ClearanceMap | None, kw: dict[str, Any]) -> Controller:
-    return AdaptivePurePursuit(AdaptiveParams(**kw))
-
-
-def _regulated(g: OccupancyGrid | None, c: ClearanceMap | None, kw: dict[str, Any]) -> Controller:
-    if g is None:
-        raise ParameterError("controller 'regulated' needs the map: pass grid=OccupancyGrid(...)")
-    return RegulatedPurePursuit(g, RegulatedParams(**kw), clearance=c)
+def _regulated(world: NavigationMap | None, params: RegulatedParams) -> Controller:
+    if world is None:
+        raise ParameterError("controller 'regulated' needs the map: pass world=NavigationMap(...)")
+    return RegulatedPurePursuit(world, params)
 
 
 CONTROLLERS: dict[str, Factory] = {
-    "paper": _paper,
-    "pure-pursuit": _pure,
-    "adaptive": _adaptive,
+    "paper": lambda _w, p: PaperFollower(p),
+    "pure-pursuit": lambda _w, p: PurePursuit(p),
+    "adaptive": lambda _w, p: AdaptivePurePursuit(p),
     "regulated": _regulated,
 }
 
@@ -53,23 +45,30 @@ CONTROLLER_PARAMS: dict[str, type[Any]] = {
 }
 
 
-def make_controller(
-    name: str,
-    *,
-    grid: OccupancyGrid | None = None,
-    clearance: ClearanceMap | None = None,
-    **params: Any,
-) -> Controller:
+@dataclass(frozen=True, kw_only=True)
+class ControllerChoice:
+    """Which path follower drives the robot."""
+
+    controller: ControllerName = param(
+        "regulated",
+        help="path follower: the paper's, geometric pure pursuit, adaptive lookahead, or "
+        "Nav2's Regulated Pure Pursuit",
+    )
+
+    def __post_init__(self) -> None:
+        check(self)
+
+
+def make_controller(name: str, *, world: NavigationMap | None = None, **params: Any) -> Controller:
     """A controller by name, with its parameters given as keywords.
 
     Parameters
     ----------
     name : {"paper", "pure-pursuit", "adaptive", "regulated"}
         Which controller.
-    grid : OccupancyGrid, optional
-        The map; required by ``regulated`` (proximity regulation, collision check).
-    clearance : ClearanceMap, optional
-        Euclidean clearance map of ``grid``, to share one already computed.
+    world : NavigationMap, optional
+        The world and the robot; required by ``regulated`` (proximity regulation and
+        the collision check with the robot's radius).
     **params
         Fields of the controller's parameter dataclass (:data:`CONTROLLER_PARAMS`).
 
@@ -77,7 +76,7 @@ def make_controller(
     ------
     ParameterError
         Unknown name or parameter, a parameter breaking its rule, or ``regulated``
-        without a grid.
+        without a world.
 
     Examples
     --------
@@ -88,11 +87,12 @@ def make_controller(
         raise ParameterError(
             f"unknown controller {name!r}; valid names are {', '.join(CONTROLLERS)}"
         )
-    fields = [f.name for f in dataclasses.fields(CONTROLLER_PARAMS[name])]
+    cls = CONTROLLER_PARAMS[name]
+    fields = [f.name for f in dataclasses.fields(cls)]
     unknown = sorted(set(params) - set(fields))
     if unknown:
         raise ParameterError(
             f"controller {name!r} has no parameter {', '.join(unknown)}; valid ones are "
             f"{', '.join(fields)}"
         )
-    return CONTROLLERS[name](grid, clearance, params)
+    return CONTROLLERS[name](world, cls(**params))

@@ -39,13 +39,12 @@ from dataclasses import dataclass
 
 from numpy.typing import ArrayLike
 
-from clearnav import _validate
 from clearnav.control._path import PathTracker, carrot_on_circle, distance_to_goal, to_robot_frame
 from clearnav.control.base import STOP, ControlOutput, point_tuple
 from clearnav.control.pure_pursuit import pursuit_curvature
 from clearnav.errors import MapError, ParameterError
-from clearnav.grid.clearance import ClearanceMap, clearance_map
-from clearnav.grid.occupancy import OccupancyGrid
+from clearnav.grid.navmap import NavigationMap
+from clearnav.params import check, param
 from clearnav.robot.footprint import ExactFootprint
 from clearnav.robot.state import RobotState, VelocityCommand
 
@@ -56,104 +55,63 @@ __all__ = ["RegulatedParams", "RegulatedPurePursuit"]
 class RegulatedParams:
     """Regulated Pure Pursuit parameters; names follow Nav2's, with units appended.
 
-    Attributes
-    ----------
-    desired_linear_vel_mps : float
-        Cruise speed, m/s (Nav2 0.5).
-    lookahead_time_s : float
-        Lookahead = measured speed × this, seconds (Nav2 1.5).
-    min_lookahead_dist_m, max_lookahead_dist_m : float
-        Clamp of the lookahead, metres (Nav2 0.3, 0.9).
-    regulated_linear_scaling_min_radius_m : float
-        Turning radius below which speed is scaled down, metres (Nav2 0.9).
-    regulated_linear_scaling_min_speed_mps : float
-        Floor of the curvature- and proximity-regulated speed, m/s (Nav2 0.25).
-    use_regulated_linear_velocity_scaling : bool
-        Curvature regulation on (Nav2 true).
-    use_cost_regulated_linear_velocity_scaling : bool
-        Proximity regulation on (Nav2 true).
-    cost_scaling_dist_m : float
-        Clearance below which speed is scaled down, metres (Nav2 0.6).
-    cost_scaling_gain : float
-        Gain of the proximity scaling, in (0, 1] (Nav2 1.0).
-    approach_velocity_scaling_dist_m : float
-        Remaining path length at which the approach slow-down starts, metres (Nav2 0.6).
-    min_approach_linear_velocity_mps : float
-        Floor of the approach speed, m/s (Nav2 0.05).
-    use_rotate_to_heading : bool
-        Rotate in place when the carrot is far off the heading (Nav2 true).
-    rotate_to_heading_min_angle_rad : float
-        Carrot bearing that triggers rotation in place, rad (Nav2 0.785).
-    rotate_to_heading_angular_vel_radps : float
-        Yaw rate of the rotation in place, rad/s (Nav2 1.8).
-    use_collision_detection : bool
-        Forward collision check on (Nav2 true).
-    max_allowed_time_to_collision_up_to_carrot_s : float
-        Horizon of the forward collision check, seconds (Nav2 1.0).
-    robot_radius_m : float
-        Radius of the circular footprint used by the collision check, metres.
-    goal_tolerance_m : float
-        Distance to the last path point at which the goal counts as reached, metres
-        (Nav2's goal checker ``xy_goal_tolerance``, 0.25).
+    The robot's radius is not here: the collision check uses the navigation map's
+    robot (one radius for planner, controller and simulator).
     """
 
-    desired_linear_vel_mps: float = 0.5
-    lookahead_time_s: float = 1.5
-    min_lookahead_dist_m: float = 0.3
-    max_lookahead_dist_m: float = 0.9
-    regulated_linear_scaling_min_radius_m: float = 0.9
-    regulated_linear_scaling_min_speed_mps: float = 0.25
-    use_regulated_linear_velocity_scaling: bool = True
-    use_cost_regulated_linear_velocity_scaling: bool = True
-    cost_scaling_dist_m: float = 0.6
-    cost_scaling_gain: float = 1.0
-    approach_velocity_scaling_dist_m: float = 0.6
-    min_approach_linear_velocity_mps: float = 0.05
-    use_rotate_to_heading: bool = True
-    rotate_to_heading_min_angle_rad: float = 0.785
-    rotate_to_heading_angular_vel_radps: float = 1.8
-    use_collision_detection: bool = True
-    max_allowed_time_to_collision_up_to_carrot_s: float = 1.0
-    robot_radius_m: float = 0.2
-    goal_tolerance_m: float = 0.25
+    desired_linear_vel_mps: float = param(0.5, unit="m/s", gt=0.0, help="cruise speed (Nav2 0.5)")
+    lookahead_time_s: float = param(
+        1.5, unit="s", gt=0.0, help="lookahead = measured speed × this (Nav2 1.5)"
+    )
+    min_lookahead_dist_m: float = param(0.3, unit="m", gt=0.0, help="lookahead floor (Nav2 0.3)")
+    max_lookahead_dist_m: float = param(0.9, unit="m", gt=0.0, help="lookahead cap (Nav2 0.9)")
+    regulated_linear_scaling_min_radius_m: float = param(
+        0.9, unit="m", gt=0.0, help="turning radius below which speed is scaled down (Nav2 0.9)"
+    )
+    regulated_linear_scaling_min_speed_mps: float = param(
+        0.25, unit="m/s", ge=0.0, help="floor of the regulated speed (Nav2 0.25)"
+    )
+    use_regulated_linear_velocity_scaling: bool = param(
+        True, help="curvature regulation (Nav2 true)"
+    )
+    use_cost_regulated_linear_velocity_scaling: bool = param(
+        True, help="proximity regulation (Nav2 true)"
+    )
+    cost_scaling_dist_m: float = param(
+        0.6, unit="m", gt=0.0, help="clearance below which speed is scaled down (Nav2 0.6)"
+    )
+    cost_scaling_gain: float = param(
+        1.0, gt=0.0, le=1.0, help="gain of the proximity scaling (Nav2 1.0)"
+    )
+    approach_velocity_scaling_dist_m: float = param(
+        0.6, unit="m", gt=0.0, help="remaining path length where the approach slow-down starts"
+    )
+    min_approach_linear_velocity_mps: float = param(
+        0.05, unit="m/s", gt=0.0, help="floor of the approach speed (Nav2 0.05)"
+    )
+    use_rotate_to_heading: bool = param(
+        True, help="rotate in place when the carrot is far off the heading (Nav2 true)"
+    )
+    rotate_to_heading_min_angle_rad: float = param(
+        0.785, unit="rad", gt=0.0, lt=math.pi, help="bearing that triggers rotation in place"
+    )
+    rotate_to_heading_angular_vel_radps: float = param(
+        1.8, unit="rad/s", gt=0.0, help="yaw rate of the rotation in place (Nav2 1.8)"
+    )
+    use_collision_detection: bool = param(True, help="forward collision check (Nav2 true)")
+    max_allowed_time_to_collision_up_to_carrot_s: float = param(
+        1.0, unit="s", gt=0.0, help="horizon of the forward collision check (Nav2 1.0)"
+    )
+    goal_tolerance_m: float = param(
+        0.25, unit="m", gt=0.0, help="goal reached this close to the last path point (Nav2 0.25)"
+    )
 
     def __post_init__(self) -> None:
-        positive = (
-            "desired_linear_vel_mps", "lookahead_time_s", "min_lookahead_dist_m",
-            "max_lookahead_dist_m", "regulated_linear_scaling_min_radius_m",
-            "cost_scaling_dist_m", "cost_scaling_gain", "approach_velocity_scaling_dist_m",
-            "min_approach_linear_velocity_mps", "rotate_to_heading_min_angle_rad",
-            "rotate_to_heading_angular_vel_radps",
-            "max_allowed_time_to_collision_up_to_carrot_s", "robot_radius_m", "goal_tolerance_m",
-        )  # fmt: skip
-        for name in positive:
-            object.__setattr__(self, name, _validate.positive(name, getattr(self, name)))
-        object.__setattr__(
-            self,
-            "regulated_linear_scaling_min_speed_mps",
-            _validate.non_negative(
-                "regulated_linear_scaling_min_speed_mps",
-                self.regulated_linear_scaling_min_speed_mps,
-            ),
-        )
-        for name in ("use_regulated_linear_velocity_scaling",
-                     "use_cost_regulated_linear_velocity_scaling", "use_rotate_to_heading",
-                     "use_collision_detection"):  # fmt: skip
-            if not isinstance(getattr(self, name), bool):
-                raise ParameterError(f"{name} must be a bool, got {getattr(self, name)!r}")
+        check(self)
         if self.min_lookahead_dist_m > self.max_lookahead_dist_m:
             raise ParameterError(
                 f"min_lookahead_dist_m ({self.min_lookahead_dist_m!r}) must be <= "
                 f"max_lookahead_dist_m ({self.max_lookahead_dist_m!r})"
-            )
-        if self.cost_scaling_gain > 1.0:
-            raise ParameterError(
-                f"cost_scaling_gain must be in (0, 1], got {self.cost_scaling_gain!r}"
-            )
-        if self.rotate_to_heading_min_angle_rad >= math.pi:
-            raise ParameterError(
-                f"rotate_to_heading_min_angle_rad must be < π, got "
-                f"{self.rotate_to_heading_min_angle_rad!r}"
             )
 
 
@@ -162,32 +120,28 @@ class RegulatedPurePursuit:
 
     Parameters
     ----------
-    grid : OccupancyGrid
-        The map, for the proximity regulation and the collision check.
+    world : NavigationMap
+        The world and the robot (its radius sizes the collision check), shared with
+        the planner and the simulator.
     params : RegulatedParams, optional
         Defaults to Nav2's values.
-    clearance : ClearanceMap, optional
-        Euclidean clearance map of ``grid`` (unknown counted as obstacle); computed
-        once when omitted.
     """
 
-    def __init__(
-        self,
-        grid: OccupancyGrid,
-        params: RegulatedParams | None = None,
-        *,
-        clearance: ClearanceMap | None = None,
-    ) -> None:
-        if not isinstance(grid, OccupancyGrid):
+    def __init__(self, world: NavigationMap, params: RegulatedParams | None = None) -> None:
+        if not isinstance(world, NavigationMap):
             raise MapError(
-                f"the regulated controller needs an OccupancyGrid (grid=...), got {grid!r}"
+                f"the regulated controller needs a NavigationMap (world=...), got {world!r}"
+            )
+        if world.robot_radius_m <= 0.0:
+            raise ParameterError(
+                "the regulated controller's collision check needs a robot radius > 0; build "
+                "the NavigationMap with robot_radius_m"
             )
         self.params = RegulatedParams() if params is None else params
-        if clearance is None:
-            clearance = clearance_map(grid, metric="euclidean", unknown="obstacle")
-        self._footprint = ExactFootprint(grid, self.params.robot_radius_m, clearance=clearance)
-        self._clearance_m = clearance.distance_cells * grid.resolution_m
-        self._grid = grid
+        if not isinstance(self.params, RegulatedParams):
+            raise ParameterError(f"params must be a RegulatedParams, got {self.params!r}")
+        self._footprint = ExactFootprint(world)
+        self._grid = world.grid
         self._tracker = PathTracker()
 
     def reset(self) -> None:
@@ -195,12 +149,8 @@ class RegulatedPurePursuit:
         self._tracker.reset()
 
     def _obstacle_distance_m(self, x_m: float, y_m: float) -> float:
-        """Clearance of the robot's cell (centre to nearest blocked cell centre), metres."""
-        g = self._grid
-        i, j = g.world_to_cell(x_m, y_m)
-        if not g.contains_cell(i, j):
-            return 0.0
-        return float(self._clearance_m[j, i])
+        """Exact distance from the robot centre to the nearest obstacle edge, metres."""
+        return self._footprint.clearance_m(x_m, y_m)
 
     def _collision_ahead(self, state: RobotState, v: float, w: float, carrot_dist_m: float) -> bool:
         """Would the footprint hit within the horizon, driving ``(v, w)`` from ``state``?"""

@@ -1,4 +1,9 @@
-"""Occupancy grids and clearance (distance-to-obstacle) maps."""
+"""Occupancy grids, clearance (distance-to-obstacle) maps and the navigation map.
+
+:class:`NavigationMap` is the world as the robot sees it (blocked cells, both
+clearance maps, the robot's clearance floor), built once and shared by planners,
+controllers, the simulator and the benchmarks.
+"""
 
 from clearnav.grid.clearance import (
     METRICS,
@@ -9,17 +14,31 @@ from clearnav.grid.clearance import (
     edge_clearance_map,
     euclidean_distance_transform,
 )
+from clearnav.grid.components import label_components
+from clearnav.grid.navmap import (
+    BORDER_POLICIES,
+    BorderPolicy,
+    ClearanceParams,
+    NavigationMap,
+    navigation_map,
+)
 from clearnav.grid.occupancy import UNKNOWN_POLICIES, OccupancyGrid, UnknownPolicy
 
 __all__ = [
+    "BORDER_POLICIES",
     "METRICS",
     "UNKNOWN_POLICIES",
+    "BorderPolicy",
     "ClearanceMap",
+    "ClearanceParams",
     "Metric",
+    "NavigationMap",
     "OccupancyGrid",
     "UnknownPolicy",
     "clearance_map",
     "d_min_from_radius",
     "edge_clearance_map",
     "euclidean_distance_transform",
+    "label_components",
+    "navigation_map",
 ]

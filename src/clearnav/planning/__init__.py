@@ -1,10 +1,11 @@
 """Grid path planners: A*, Clearance A*, Dijkstra, BFS, greedy best-first, and the paper's mode.
 
 Every planner takes ``(grid, start, goal, **options)`` and returns a
-:class:`PlanResult`; :data:`PLANNERS` maps the CLI names to them.
+:class:`PlanResult`; ``grid`` is best a :class:`~clearnav.grid.NavigationMap`,
+which carries the robot's clearance floor. :data:`PLANNERS` is the registry by
+CLI name (what each planner takes); :func:`plan` runs any of them from the
+parameter objects :class:`SearchParams` and :class:`PenaltyParams`.
 """
-
-from collections.abc import Callable
 
 from clearnav.planning.heuristics import (
     CONNECTIVITIES,
@@ -15,11 +16,17 @@ from clearnav.planning.heuristics import (
     is_admissible,
 )
 from clearnav.planning.metrics import PathMetrics, path_metrics
+from clearnav.planning.params import (
+    PENALTY_MODES,
+    PLANNER_NAMES,
+    PenaltyMode,
+    PenaltyParams,
+    PlannerName,
+    SearchParams,
+)
+from clearnav.planning.registry import PLANNERS, GridPlanner, PlannerInfo, plan
 from clearnav.planning.result import PlanResult, PlanStatus
 from clearnav.planning.search import (
-    PENALTY_MODES,
-    GridPlanner,
-    PenaltyMode,
     astar,
     bfs,
     clearance_astar,
@@ -29,26 +36,23 @@ from clearnav.planning.search import (
 )
 from clearnav.planning.seed import seed_clearance_astar, seed_clearance_map
 
-PLANNERS: dict[str, Callable[..., PlanResult]] = {
-    "astar": astar,
-    "clearance-astar": clearance_astar,
-    "dijkstra": dijkstra,
-    "bfs": bfs,
-    "gbfs": greedy_best_first,
-}
-
 __all__ = [
     "CONNECTIVITIES",
     "HEURISTICS",
     "PENALTY_MODES",
     "PLANNERS",
+    "PLANNER_NAMES",
     "Connectivity",
     "GridPlanner",
     "HeuristicName",
     "PathMetrics",
     "PenaltyMode",
+    "PenaltyParams",
     "PlanResult",
     "PlanStatus",
+    "PlannerInfo",
+    "PlannerName",
+    "SearchParams",
     "astar",
     "bfs",
     "clearance_astar",
@@ -57,6 +61,7 @@ __all__ = [
     "greedy_best_first",
     "is_admissible",
     "path_metrics",
+    "plan",
     "seed_clearance_astar",
     "seed_clearance_map",
     "warm_up",

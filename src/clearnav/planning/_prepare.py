@@ -93,8 +93,14 @@ def check_endpoint(
     blocked: NDArray[np.bool_],
     clearance: NDArray[np.float64] | None = None,
     min_clearance: float = 0.0,
+    floor_label: str = "clearance, less than d_min",
 ) -> None:
-    """Raise the typed error a bad start or goal deserves."""
+    """Raise the typed error a bad start or goal deserves.
+
+    ``floor_label`` says which distance ``clearance`` is and what the floor
+    stands for ("clearance to the nearest obstacle edge, less than the robot
+    radius 0.2 m").
+    """
     x, y = cell
     if not grid.contains_cell(x, y):
         raise OutOfBoundsError(
@@ -104,10 +110,11 @@ def check_endpoint(
     if blocked[y, x]:
         what = "an occupied cell" if grid.occupied[y, x] else "an unknown cell (unknown='obstacle')"
         raise CellBlockedError(f"{name} cell ({x}, {y}) is {what}")
-    if clearance is not None and clearance[y, x] < min_clearance:
+    if clearance is not None and min_clearance > 0.0 and clearance[y, x] < min_clearance:
+        head, _, tail = floor_label.partition(", ")
         raise InsufficientClearanceError(
-            f"{name} cell ({x}, {y}) has clearance {clearance[y, x]:.4g} cells, less than "
-            f"d_min = {min_clearance:.4g} cells"
+            f"{name} cell ({x}, {y}) has {head} {clearance[y, x]:.4g} cells, {tail} "
+            f"({min_clearance:.4g} cells)"
         )
 
 

@@ -3,12 +3,17 @@
 All five share one cost model (straight step 1 cell, diagonal √2) and one
 request vocabulary:
 
-- ``grid``: an :class:`~clearnav.grid.OccupancyGrid`, or a (H, W) bool array with
-  True = blocked (taken as a 1 m/cell grid);
+- ``grid``: a :class:`~clearnav.grid.NavigationMap` (the world as the robot sees
+  it: blocked mask, clearance maps and the robot's clearance floor, shared with
+  the simulator), an :class:`~clearnav.grid.OccupancyGrid`, or a (H, W) bool array
+  with True = blocked (taken as a 1 m/cell grid);
 - ``start``, ``goal``: cells ``(x, y)`` = (column, row);
 - ``connectivity``: 4 or 8; with 8, ``corner_cutting=False`` (default) refuses a
   diagonal step when either orthogonal cell beside it is blocked, the MovingAI
-  and paper convention;
+  and paper convention. With a robot-radius floor the cells beside a diagonal are
+  always checked, so no step cuts into the robot's clearance band;
+- ``min_clearance`` (d_min, cells): a floor on the centre clearance, for plain
+  grids; a NavigationMap carries its own floor instead;
 - ``unknown``: ``"obstacle"`` (default, safe) or ``"free"`` (the paper);
 - ``max_expansions``: a search budget; running out is a status, not an error.
 
@@ -20,9 +25,8 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable
-from dataclasses import dataclass
-from typing import Any, Literal
+from dataclasses import dataclass, replace
+from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -30,7 +34,8 @@ from numpy.typing import ArrayLike, NDArray
 from clearnav import _validate
 from clearnav.errors import ParameterError
 from clearnav.grid.clearance import ClearanceMap, Metric, clearance_map
-from clearnav.grid.occupancy import OccupancyGrid, UnknownPolicy
+from clearnav.grid.navmap import NavigationMap
+from clearnav.grid.occupancy import UNKNOWN_POLICIES, OccupancyGrid, UnknownPolicy
 from clearnav.planning import _kernels
 from clearnav.planning._prepare import (
     Neighbourhood,
@@ -51,12 +56,11 @@ from clearnav.planning.heuristics import (
     heuristic_code,
     is_admissible,
 )
+from clearnav.planning.params import PenaltyMode, PenaltyParams
 from clearnav.planning.result import PlanResult
 
 __all__ = [
-    "PENALTY_MODES",
-    "GridPlanner",
-    "PenaltyMode",
+    "GridInput",
     "astar",
     "bfs",
     "clearance_astar",
@@ -65,13 +69,99 @@ __all__ = [
     "warm_up",
 ]
 
-PenaltyMode = Literal["path", "priority"]
-PENALTY_MODES: tuple[PenaltyMode, ...] = ("path", "priority")
+GridInput = NavigationMap | OccupancyGrid | ArrayLike
 
 _EMPTY = np.empty(0, dtype=np.float64)
 
-
 Kernel = Literal["monotone", "best_first", "bfs"]
+
+
+@dataclass(frozen=True, eq=False)
+class World:
+    """The map side of a search: blocked cells, distances and the floor (private)."""
+
+    grid: OccupancyGrid
+    blocked: NDArray[np.bool_]
+    penalty_clearance: ClearanceMap | None
+    floor_distance: NDArray[np.float64] | None
+    min_clearance: float
+    floor_label: str
+    guard_corners: bool
+    clearance_ms: float
+
+
+def world_of(
+    grid_in: GridInput,
+    *,
+    unknown: UnknownPolicy | None = None,
+    min_clearance: float | None = None,
+    clearance: ClearanceMap | None = None,
+    metric: Metric | None = None,
+    border_is_obstacle: bool | None = None,
+    needs_clearance: bool = False,
+) -> World:
+    """Normalise the map argument of a planner (see the module docstring)."""
+    if isinstance(grid_in, NavigationMap):
+        nav = grid_in
+        given = {"min_clearance": min_clearance, "clearance": clearance, "metric": metric,
+                 "border_is_obstacle": border_is_obstacle}  # fmt: skip
+        clash = [k for k, v in given.items() if v is not None]
+        if clash:
+            raise ParameterError(
+                f"{', '.join(clash)} cannot be combined with a NavigationMap, which carries "
+                "its own clearance policy and floor; build the NavigationMap with them"
+            )
+        if unknown is not None and unknown != nav.params.unknown:
+            raise ParameterError(
+                f"unknown={unknown!r} differs from the NavigationMap's policy "
+                f"{nav.params.unknown!r}"
+            )
+        as_grid(nav.grid)  # the index-range check
+        if nav.floor_to == "edges":
+            label = (
+                f"clearance to the nearest obstacle edge, less than the robot radius "
+                f"{nav.robot_radius_m:g} m + safety margin {nav.params.safety_margin_m:g} m"
+            )
+        else:
+            label = "clearance, less than d_min"
+        return World(
+            grid=nav.grid,
+            blocked=nav.blocked,
+            penalty_clearance=nav.clearance,
+            floor_distance=nav.floor_distance,
+            min_clearance=nav.min_clearance_cells,
+            floor_label=label,
+            guard_corners=nav.floor_to == "edges" and nav.min_clearance_cells > 0.0,
+            clearance_ms=nav.build_ms,
+        )
+    grid = as_grid(grid_in)
+    policy: UnknownPolicy = "obstacle" if unknown is None else unknown
+    _validate.choice("unknown", policy, UNKNOWN_POLICIES)
+    d_min = 0.0 if min_clearance is None else _validate.non_negative("min_clearance",
+                                                                      min_clearance)  # fmt: skip
+    clearance_ms = 0.0
+    if clearance is not None:
+        if not isinstance(clearance, ClearanceMap) or clearance.shape != grid.shape:
+            shape = getattr(getattr(clearance, "distance_cells", None), "shape", None)
+            raise ParameterError(
+                f"clearance must be a ClearanceMap of the grid's shape {grid.shape}, got {shape}"
+            )
+    elif needs_clearance or d_min > 0.0:
+        t0 = time.perf_counter()
+        border = policy == "obstacle" if border_is_obstacle is None else border_is_obstacle
+        clearance = clearance_map(grid, metric=metric or "euclidean", unknown=policy,
+                                  border_is_obstacle=border)  # fmt: skip
+        clearance_ms = (time.perf_counter() - t0) * 1e3
+    return World(
+        grid=grid,
+        blocked=grid.blocked(policy),
+        penalty_clearance=clearance,
+        floor_distance=None if clearance is None else clearance.distance_cells,
+        min_clearance=d_min,
+        floor_label="clearance, less than d_min",
+        guard_corners=False,
+        clearance_ms=clearance_ms,
+    )
 
 
 class _Workspace:
@@ -88,11 +178,8 @@ class _Workspace:
 class _Prepared:
     """Everything a search needs that depends on the map and options, not the query."""
 
-    grid: OccupancyGrid
+    world: World
     planner: str
-    blocked: NDArray[np.bool_]
-    distance: NDArray[np.float64] | None
-    min_clearance: float
     passable: NDArray[np.uint8]
     step_mult: NDArray[np.float64]
     prio_add: NDArray[np.float64]
@@ -103,7 +190,6 @@ class _Prepared:
     optimal: bool
     kernel: Kernel
     prep_ms: float
-    clearance_ms: float
 
     def run(
         self,
@@ -118,86 +204,85 @@ class _Prepared:
         ``workspace`` lends the search arrays (reused between a planner's queries, so
         their pages are not faulted in again); without one they are allocated here.
         """
+        w = self.world
         budget = check_budget(max_expansions)
         s = as_cell("start", start)
         t = as_cell("goal", goal)
-        check_endpoint("start", s, self.grid, self.blocked, self.distance, self.min_clearance)
-        check_endpoint("goal", t, self.grid, self.blocked, self.distance, self.min_clearance)
+        for name, cell in (("start", s), ("goal", t)):
+            check_endpoint(name, cell, w.grid, w.blocked, w.floor_distance, w.min_clearance,
+                           w.floor_label)  # fmt: skip
         started = time.perf_counter()
-        width_p = self.grid.width + 2
-        n = self.passable.shape[0]
+        width_p = w.grid.width + 2
         nb = self.nb
         s_flat, t_flat = flat(s, width_p), flat(t, width_p)
-        ws = workspace if workspace is not None else _Workspace(n)
-        parent = ws.parent
+        ws = workspace if workspace is not None else _Workspace(self.passable.shape[0])
         if self.kernel == "bfs":
-            pos = ws.pos
-            pos.fill(_kernels.UNSEEN)
+            ws.pos.fill(_kernels.UNSEEN)
             status, expansions = _kernels.breadth_first_search(
-                self.passable, s_flat, t_flat, nb.offsets, nb.corner_a, nb.corner_b, budget,
-                parent, pos,
+                passable=self.passable, start=s_flat, goal=t_flat, offsets=nb.offsets,
+                corner_a=nb.corner_a, corner_b=nb.corner_b, max_expansions=budget,
+                parent=ws.parent, pos=ws.pos,
             )  # fmt: skip
             cost = 0.0
         elif self.kernel == "monotone":
-            g = ws.g
-            g.fill(math.inf)
-            closed = ws.closed
-            closed.fill(0)
+            ws.g.fill(math.inf)
+            ws.closed.fill(0)
             status, expansions = _kernels.monotone_search(
-                self.passable, width_p, s_flat, t_flat, nb.offsets, nb.move_dx, nb.move_dy,
-                nb.step_len, nb.corner_a, nb.corner_b, self.h_code, budget, g, parent, closed,
+                passable=self.passable, width_p=width_p, start=s_flat, goal=t_flat,
+                offsets=nb.offsets, move_dx=nb.move_dx, move_dy=nb.move_dy,
+                step_len=nb.step_len, corner_a=nb.corner_a, corner_b=nb.corner_b,
+                h_kind=self.h_code, max_expansions=budget, g=ws.g, parent=ws.parent,
+                closed=ws.closed,
             )  # fmt: skip
-            cost = float(g[t_flat])
+            cost = float(ws.g[t_flat])
         else:
-            g = ws.g
-            pos = ws.pos
-            pos.fill(_kernels.UNSEEN)
+            ws.pos.fill(_kernels.UNSEEN)
             status, expansions = _kernels.best_first_search(
-                self.passable, self.step_mult, self.prio_add, width_p, s_flat, t_flat,
-                nb.offsets, nb.move_dx, nb.move_dy, nb.step_len, nb.corner_a, nb.corner_b,
-                self.h_code, self.h_scale, self.g_weight, budget, g, parent, pos,
+                passable=self.passable, step_mult=self.step_mult, prio_add=self.prio_add,
+                width_p=width_p, start=s_flat, goal=t_flat, offsets=nb.offsets,
+                move_dx=nb.move_dx, move_dy=nb.move_dy, step_len=nb.step_len,
+                corner_a=nb.corner_a, corner_b=nb.corner_b, h_kind=self.h_code,
+                h_scale=self.h_scale, g_weight=self.g_weight, max_expansions=budget, g=ws.g,
+                parent=ws.parent, pos=ws.pos,
             )  # fmt: skip
-            cost = float(g[t_flat]) if status == _kernels.STATUS_FOUND else math.inf
+            cost = float(ws.g[t_flat]) if status == _kernels.STATUS_FOUND else math.inf
         result = make_result(
-            grid=self.grid,
+            grid=w.grid,
             planner=self.planner,
             status_code=status,
             expansions=expansions,
-            parent=parent,
+            parent=ws.parent,
             goal_flat=t_flat,
             width_p=width_p,
             cost=cost,
             started=started,
-            clearance_ms=self.clearance_ms,
+            clearance_ms=w.clearance_ms,
             optimal=self.optimal,
             extra_ms=extra_ms,
         )
         if self.kernel == "bfs" and result.found:
             # BFS has no cost of its own: report the geometric length, as for the others.
-            return PlanResult(**{**result.__dict__, "cost": result.length_cells})
+            return replace(result, cost=result.length_cells)
         return result
 
 
-def _prepare(
-    grid_in: OccupancyGrid | ArrayLike,
+def prepare(
+    world: World,
     *,
     planner: str,
     connectivity: object,
     corner_cutting: bool,
     heuristic: HeuristicName | None,
-    unknown: UnknownPolicy,
     g_weight: float,
     allow_inadmissible: bool,
-    clearance: ClearanceMap | None = None,
-    weight: float = 0.0,
-    min_clearance: float = 0.0,
-    penalty: PenaltyMode = "path",
-    clearance_ms: float = 0.0,
+    penalty: PenaltyParams | None = None,
     bfs: bool = False,
 ) -> _Prepared:
+    """Build the padded search arrays of one planner configuration on one world."""
     started = time.perf_counter()
-    grid = as_grid(grid_in)
     conn = check_connectivity(connectivity)
+    if not isinstance(corner_cutting, bool):
+        raise ParameterError(f"corner_cutting must be True or False, got {corner_cutting!r}")
     h_name: HeuristicName = default_heuristic(conn) if heuristic is None else heuristic
     h_code = heuristic_code(h_name)
     admissible = is_admissible(h_name, conn)
@@ -207,27 +292,26 @@ def _prepare(
             "costs √2 < 2), so the path would not be optimal; use 'octile' or 'euclidean', "
             "or pass allow_inadmissible=True to accept a suboptimal path"
         )
-    blocked = grid.blocked(unknown)
-    distance = None if clearance is None else clearance.distance_cells
-    free = ~blocked
+    free = ~world.blocked
+    if world.min_clearance > 0.0 and world.floor_distance is not None:
+        free &= world.floor_distance >= world.min_clearance
     step_mult = _EMPTY
     prio_add = _EMPTY
     h_scale = 1.0
     optimal = (conn == 4) if bfs else (admissible and g_weight > 0)
-    if distance is not None:
-        if min_clearance > 0:
-            free &= distance >= min_clearance
-        if weight > 0:
-            factor = weight / (distance + 1.0)  # 0 where the clearance is +inf
-            if penalty == "path":
-                step_mult = pad(1.0 + factor, 1.0, np.float64)
-                # Every step costs at least its length times the smallest multiplier,
-                # so scaling an admissible heuristic by it keeps it admissible.
-                finite = distance[free & np.isfinite(distance)]
-                h_scale = 1.0 + weight / (float(finite.max()) + 1.0) if finite.size else 1.0
-            else:
-                prio_add = pad(factor, 0.0, np.float64)
-                optimal = False
+    lam = 0.0 if penalty is None else penalty.weight
+    if lam > 0 and world.penalty_clearance is not None and penalty is not None:
+        distance = world.penalty_clearance.distance_cells
+        factor = lam / (distance + 1.0)  # 0 where the clearance is +inf
+        if penalty.penalty == "path":
+            step_mult = pad(1.0 + factor, 1.0, np.float64)
+            # Every step costs at least its length times the smallest multiplier,
+            # so scaling an admissible heuristic by it keeps it admissible.
+            finite = distance[free & np.isfinite(distance)]
+            h_scale = 1.0 + lam / (float(finite.max()) + 1.0) if finite.size else 1.0
+        else:
+            prio_add = pad(factor, 0.0, np.float64)
+            optimal = False
     kernel: Kernel
     if bfs:
         kernel = "bfs"
@@ -237,44 +321,37 @@ def _prepare(
         kernel = "monotone"
     else:
         kernel = "best_first"
-    passable = pad(free, 0, np.uint8)
+    cut = corner_cutting and not world.guard_corners
     return _Prepared(
-        grid=grid,
+        world=world,
         planner=planner,
-        blocked=blocked,
-        distance=distance,
-        min_clearance=min_clearance,
-        passable=passable,
+        passable=pad(free, 0, np.uint8),
         step_mult=step_mult,
         prio_add=prio_add,
-        nb=neighbourhood(grid.width + 2, conn, corner_cutting),
+        nb=neighbourhood(world.grid.width + 2, conn, cut),
         h_code=h_code,
         h_scale=h_scale,
         g_weight=g_weight,
         optimal=optimal,
         kernel=kernel,
         prep_ms=(time.perf_counter() - started) * 1e3,
-        clearance_ms=clearance_ms,
     )
 
 
-def _best_first(
-    start: object, goal: object, *, max_expansions: int | None, **options: Any
-) -> PlanResult:
-    """One query: prepare (``options`` from a ``_*_options`` builder), then run."""
-    prepared = _prepare(**options)
-    return prepared.run(start, goal, max_expansions, prepared.prep_ms)
+def _once(prepared: _Prepared, start: object, goal: object, budget: int | None) -> PlanResult:
+    return prepared.run(start, goal, budget, prepared.prep_ms)
 
 
 def astar(
-    grid: OccupancyGrid | ArrayLike,
+    grid: GridInput,
     start: tuple[int, int],
     goal: tuple[int, int],
     *,
     connectivity: Connectivity = 8,
     corner_cutting: bool = False,
     heuristic: HeuristicName | None = None,
-    unknown: UnknownPolicy = "obstacle",
+    unknown: UnknownPolicy | None = None,
+    min_clearance: float | None = None,
     max_expansions: int | None = None,
     allow_inadmissible: bool = False,
 ) -> PlanResult:
@@ -283,6 +360,7 @@ def astar(
     ``heuristic`` defaults to octile (8-connected) or manhattan (4-connected),
     exact on an empty grid. An inadmissible choice (manhattan on 8) is refused
     unless ``allow_inadmissible=True``; the result then says ``optimal=False``.
+    On a :class:`~clearnav.grid.NavigationMap` the path keeps the robot's floor.
 
     Examples
     --------
@@ -294,29 +372,22 @@ def astar(
     >>> result.path_cells.tolist()  # no corner cutting past the wall's ends
     [[0, 2], [1, 3], [1, 4], [2, 4], [3, 4], [4, 3], [4, 2]]
     """
-    return _best_first(
-        start,
-        goal,
-        max_expansions=max_expansions,
-        **_astar_options(
-            grid,
-            connectivity=connectivity,
-            corner_cutting=corner_cutting,
-            heuristic=heuristic,
-            unknown=unknown,
-            allow_inadmissible=allow_inadmissible,
-        ),
-    )
+    world = world_of(grid, unknown=unknown, min_clearance=min_clearance)
+    prepared = prepare(world, planner="astar", connectivity=connectivity,
+                       corner_cutting=corner_cutting, heuristic=heuristic, g_weight=1.0,
+                       allow_inadmissible=allow_inadmissible)  # fmt: skip
+    return _once(prepared, start, goal, max_expansions)
 
 
 def dijkstra(
-    grid: OccupancyGrid | ArrayLike,
+    grid: GridInput,
     start: tuple[int, int],
     goal: tuple[int, int],
     *,
     connectivity: Connectivity = 8,
     corner_cutting: bool = False,
-    unknown: UnknownPolicy = "obstacle",
+    unknown: UnknownPolicy | None = None,
+    min_clearance: float | None = None,
     max_expansions: int | None = None,
 ) -> PlanResult:
     """Shortest path by Dijkstra's algorithm (uniform-cost search, no heuristic).
@@ -324,25 +395,23 @@ def dijkstra(
     >>> dijkstra(np.zeros((5, 5), dtype=bool), (0, 0), (4, 2)).path_cells.tolist()
     [[0, 0], [1, 0], [2, 0], [3, 1], [4, 2]]
     """
-    return _best_first(
-        start,
-        goal,
-        max_expansions=max_expansions,
-        **_dijkstra_options(
-            grid, connectivity=connectivity, corner_cutting=corner_cutting, unknown=unknown
-        ),
-    )
+    world = world_of(grid, unknown=unknown, min_clearance=min_clearance)
+    prepared = prepare(world, planner="dijkstra", connectivity=connectivity,
+                       corner_cutting=corner_cutting, heuristic="zero", g_weight=1.0,
+                       allow_inadmissible=False)  # fmt: skip
+    return _once(prepared, start, goal, max_expansions)
 
 
 def greedy_best_first(
-    grid: OccupancyGrid | ArrayLike,
+    grid: GridInput,
     start: tuple[int, int],
     goal: tuple[int, int],
     *,
     connectivity: Connectivity = 8,
     corner_cutting: bool = False,
     heuristic: HeuristicName | None = None,
-    unknown: UnknownPolicy = "obstacle",
+    unknown: UnknownPolicy | None = None,
+    min_clearance: float | None = None,
     max_expansions: int | None = None,
 ) -> PlanResult:
     """Greedy best-first search: expands the node nearest the goal by ``heuristic``.
@@ -351,28 +420,24 @@ def greedy_best_first(
     False). ``heuristic`` defaults as for :func:`astar`; ``zero`` is refused
     because it gives no direction at all.
     """
-    return _best_first(
-        start,
-        goal,
-        max_expansions=max_expansions,
-        **_gbfs_options(
-            grid,
-            connectivity=connectivity,
-            corner_cutting=corner_cutting,
-            heuristic=heuristic,
-            unknown=unknown,
-        ),
-    )
+    if heuristic == "zero":
+        raise ParameterError("heuristic 'zero' gives greedy best-first search no direction")
+    world = world_of(grid, unknown=unknown, min_clearance=min_clearance)
+    prepared = prepare(world, planner="gbfs", connectivity=connectivity,
+                       corner_cutting=corner_cutting, heuristic=heuristic, g_weight=0.0,
+                       allow_inadmissible=True)  # fmt: skip
+    return _once(prepared, start, goal, max_expansions)
 
 
 def bfs(
-    grid: OccupancyGrid | ArrayLike,
+    grid: GridInput,
     start: tuple[int, int],
     goal: tuple[int, int],
     *,
     connectivity: Connectivity = 8,
     corner_cutting: bool = False,
-    unknown: UnknownPolicy = "obstacle",
+    unknown: UnknownPolicy | None = None,
+    min_clearance: float | None = None,
     max_expansions: int | None = None,
 ) -> PlanResult:
     """Breadth-first search: the path with the fewest steps (not the shortest one).
@@ -384,31 +449,28 @@ def bfs(
     >>> len(r.path_cells), r.cost
     (5, 4.0)
     """
-    return _best_first(
-        start,
-        goal,
-        max_expansions=max_expansions,
-        **_bfs_options(
-            grid, connectivity=connectivity, corner_cutting=corner_cutting, unknown=unknown
-        ),
-    )
+    world = world_of(grid, unknown=unknown, min_clearance=min_clearance)
+    prepared = prepare(world, planner="bfs", connectivity=connectivity,
+                       corner_cutting=corner_cutting, heuristic="zero", g_weight=1.0,
+                       allow_inadmissible=False, bfs=True)  # fmt: skip
+    return _once(prepared, start, goal, max_expansions)
 
 
 def clearance_astar(
-    grid: OccupancyGrid | ArrayLike,
+    grid: GridInput,
     start: tuple[int, int],
     goal: tuple[int, int],
     *,
     weight: float = 8.0,
-    min_clearance: float = 0.0,
+    min_clearance: float | None = None,
     penalty: PenaltyMode = "path",
     clearance: ClearanceMap | None = None,
-    metric: Metric = "euclidean",
-    border_is_obstacle: bool = False,
+    metric: Metric | None = None,
+    border_is_obstacle: bool | None = None,
     connectivity: Connectivity = 8,
     corner_cutting: bool = False,
     heuristic: HeuristicName | None = None,
-    unknown: UnknownPolicy = "obstacle",
+    unknown: UnknownPolicy | None = None,
     max_expansions: int | None = None,
 ) -> PlanResult:
     """Clearance A*: A* that keeps away from obstacles.
@@ -418,9 +480,10 @@ def clearance_astar(
     weight : float
         λ ≥ 0, the penalty weight. The penalty of a cell with clearance d (cells)
         is λ/(d + 1).
-    min_clearance : float
-        d_min ≥ 0 in cells: cells with clearance below it are impassable (use
-        :func:`clearnav.grid.d_min_from_radius` for a robot radius).
+    min_clearance : float, optional
+        d_min ≥ 0 in cells on a plain grid: cells with centre clearance below it
+        are impassable. A :class:`~clearnav.grid.NavigationMap` carries the robot's
+        floor instead (measured to obstacle edges, so the swept disc stays clear).
     penalty : {"path", "priority"}
         ``"path"`` (default): the penalty is part of the path cost, each step
         costing ``step_length * (1 + λ/(d + 1))`` with d the clearance of the cell
@@ -430,13 +493,13 @@ def clearance_astar(
         added to the open-list priority f only; it reorders the search among
         near-equal paths and guarantees nothing (``optimal`` is False).
     clearance : ClearanceMap, optional
-        A precomputed clearance map of the same grid; computed from ``metric``,
-        ``unknown`` and ``border_is_obstacle`` when omitted (its time is reported
-        as ``clearance_ms``).
+        A precomputed clearance map of a plain grid; computed from ``metric``
+        (default Euclidean), ``unknown`` and ``border_is_obstacle`` (default: the
+        border is an obstacle when unknown cells are) when omitted, its time
+        reported as ``clearance_ms``.
 
-    With ``weight=0`` and ``min_clearance=0`` the result is plain :func:`astar`'s.
-    ``result.cost`` is the penalised cost for ``penalty="path"`` and the length
-    for ``penalty="priority"``.
+    With ``weight=0`` the result is plain :func:`astar`'s. ``result.cost`` is the
+    penalised cost for ``penalty="path"`` and the length for ``penalty="priority"``.
 
     Examples
     --------
@@ -445,188 +508,14 @@ def clearance_astar(
     >>> clearance_astar(grid, (0, 1), (6, 1), weight=8).path_cells[:, 1].tolist()
     [1, 2, 2, 2, 2, 2, 1]
     """
-    return _best_first(
-        start,
-        goal,
-        max_expansions=max_expansions,
-        **_clearance_options(
-            grid,
-            weight=weight,
-            min_clearance=min_clearance,
-            penalty=penalty,
-            clearance=clearance,
-            metric=metric,
-            border_is_obstacle=border_is_obstacle,
-            connectivity=connectivity,
-            corner_cutting=corner_cutting,
-            heuristic=heuristic,
-            unknown=unknown,
-        ),
-    )
-
-
-def _clearance_options(
-    grid: OccupancyGrid | ArrayLike,
-    *,
-    weight: float = 8.0,
-    min_clearance: float = 0.0,
-    penalty: PenaltyMode = "path",
-    clearance: ClearanceMap | None = None,
-    metric: Metric = "euclidean",
-    border_is_obstacle: bool = False,
-    connectivity: Connectivity = 8,
-    corner_cutting: bool = False,
-    heuristic: HeuristicName | None = None,
-    unknown: UnknownPolicy = "obstacle",
-) -> dict[str, Any]:
-    """Validated options of :func:`clearance_astar`, its clearance map computed if needed."""
-    lam = _validate.non_negative("weight", weight)
-    d_min = _validate.non_negative("min_clearance", min_clearance)
-    _validate.choice("penalty", penalty, PENALTY_MODES)
-    g = as_grid(grid)
-    clearance_ms = 0.0
-    if clearance is None:
-        t0 = time.perf_counter()
-        clearance = clearance_map(
-            g, metric=metric, unknown=unknown, border_is_obstacle=border_is_obstacle
-        )
-        clearance_ms = (time.perf_counter() - t0) * 1e3
-    elif not isinstance(clearance, ClearanceMap) or clearance.distance_cells.shape != g.shape:
-        shape = getattr(getattr(clearance, "distance_cells", None), "shape", None)
-        raise ParameterError(
-            f"clearance must be a ClearanceMap of the grid's shape {g.shape}, got {shape}"
-        )
-    return {
-        "grid_in": g,
-        "planner": "clearance-astar",
-        "connectivity": connectivity,
-        "corner_cutting": corner_cutting,
-        "heuristic": heuristic,
-        "unknown": unknown,
-        "g_weight": 1.0,
-        "allow_inadmissible": False,
-        "clearance": clearance,
-        "weight": lam,
-        "min_clearance": d_min,
-        "penalty": penalty,
-        "clearance_ms": clearance_ms,
-    }
-
-
-def _astar_options(
-    grid: OccupancyGrid | ArrayLike,
-    *,
-    connectivity: Connectivity = 8,
-    corner_cutting: bool = False,
-    heuristic: HeuristicName | None = None,
-    unknown: UnknownPolicy = "obstacle",
-    allow_inadmissible: bool = False,
-) -> dict[str, Any]:
-    return {"grid_in": grid, "planner": "astar", "connectivity": connectivity,
-            "corner_cutting": corner_cutting, "heuristic": heuristic, "unknown": unknown,
-            "g_weight": 1.0, "allow_inadmissible": allow_inadmissible}  # fmt: skip
-
-
-def _dijkstra_options(
-    grid: OccupancyGrid | ArrayLike,
-    *,
-    connectivity: Connectivity = 8,
-    corner_cutting: bool = False,
-    unknown: UnknownPolicy = "obstacle",
-) -> dict[str, Any]:
-    return {"grid_in": grid, "planner": "dijkstra", "connectivity": connectivity,
-            "corner_cutting": corner_cutting, "heuristic": "zero", "unknown": unknown,
-            "g_weight": 1.0, "allow_inadmissible": False}  # fmt: skip
-
-
-def _gbfs_options(
-    grid: OccupancyGrid | ArrayLike,
-    *,
-    connectivity: Connectivity = 8,
-    corner_cutting: bool = False,
-    heuristic: HeuristicName | None = None,
-    unknown: UnknownPolicy = "obstacle",
-) -> dict[str, Any]:
-    if heuristic == "zero":
-        raise ParameterError("heuristic 'zero' gives greedy best-first search no direction")
-    return {"grid_in": grid, "planner": "gbfs", "connectivity": connectivity,
-            "corner_cutting": corner_cutting, "heuristic": heuristic, "unknown": unknown,
-            "g_weight": 0.0, "allow_inadmissible": True}  # fmt: skip
-
-
-def _bfs_options(
-    grid: OccupancyGrid | ArrayLike,
-    *,
-    connectivity: Connectivity = 8,
-    corner_cutting: bool = False,
-    unknown: UnknownPolicy = "obstacle",
-) -> dict[str, Any]:
-    return {"grid_in": grid, "planner": "bfs", "connectivity": connectivity,
-            "corner_cutting": corner_cutting, "heuristic": "zero", "unknown": unknown,
-            "g_weight": 1.0, "allow_inadmissible": False, "bfs": True}  # fmt: skip
-
-
-_OPTIONS: dict[str, Callable[..., dict[str, Any]]] = {
-    "astar": _astar_options,
-    "clearance-astar": _clearance_options,
-    "dijkstra": _dijkstra_options,
-    "gbfs": _gbfs_options,
-    "bfs": _bfs_options,
-}
-
-
-class GridPlanner:
-    """Plans many queries on one map: the map-dependent work is done once.
-
-    ``GridPlanner(grid, "clearance-astar", weight=8, min_clearance=4)`` takes the
-    keyword options of the planner's function (:func:`clearance_astar`,
-    :func:`astar`, :func:`dijkstra`, :func:`greedy_best_first`, :func:`bfs`) and
-    builds the blocked mask, the clearance map and the padded cost arrays once;
-    :meth:`plan` then runs one query. Each result equals the one-shot function's,
-    with ``time_ms`` counting the query alone (``prep_ms`` holds the rest).
-
-    >>> corridor = np.zeros((5, 7), dtype=bool)
-    >>> corridor[0, :] = corridor[4, :] = True
-    >>> planner = GridPlanner(corridor, "clearance-astar", weight=8)
-    >>> planner.plan((0, 1), (6, 1)).path_cells[:, 1].tolist()
-    [1, 2, 2, 2, 2, 2, 1]
-    >>> planner.plan((0, 3), (6, 3)).path_cells[:, 1].tolist()
-    [3, 2, 2, 2, 2, 2, 3]
-    """
-
-    def __init__(
-        self, grid: OccupancyGrid | ArrayLike, planner: str = "clearance-astar", **options: Any
-    ):
-        if planner not in _OPTIONS:
-            raise ParameterError(
-                f"planner must be one of {', '.join(sorted(_OPTIONS))}; got {planner!r}"
-            )
-        try:
-            opts = _OPTIONS[planner](grid, **options)
-        except TypeError as exc:
-            raise ParameterError(f"{planner}: {exc}") from None
-        self._prepared = _prepare(**opts)
-        self._workspace = _Workspace(self._prepared.passable.shape[0])
-        self.planner = planner
-
-    @property
-    def grid(self) -> OccupancyGrid:
-        return self._prepared.grid
-
-    @property
-    def prep_ms(self) -> float:
-        """Time spent building the map-dependent arrays (clearance map apart), ms."""
-        return self._prepared.prep_ms
-
-    def plan(
-        self, start: tuple[int, int], goal: tuple[int, int], *, max_expansions: int | None = None
-    ) -> PlanResult:
-        """One query; raises the same typed errors as the one-shot functions.
-
-        The planner reuses its search arrays between queries: use one planner per
-        thread.
-        """
-        return self._prepared.run(start, goal, max_expansions, 0.0, self._workspace)
+    pen = PenaltyParams(weight=weight, penalty=penalty)
+    world = world_of(grid, unknown=unknown, min_clearance=min_clearance, clearance=clearance,
+                     metric=metric, border_is_obstacle=border_is_obstacle,
+                     needs_clearance=True)  # fmt: skip
+    prepared = prepare(world, planner="clearance-astar", connectivity=connectivity,
+                       corner_cutting=corner_cutting, heuristic=heuristic, g_weight=1.0,
+                       allow_inadmissible=False, penalty=pen)  # fmt: skip
+    return _once(prepared, start, goal, max_expansions)
 
 
 def warm_up() -> float:

@@ -10,8 +10,8 @@ Two models answer the same two questions (:class:`Footprint`):
   ``i`` spans ``[origin + i·res, origin + (i+1)·res)``): a collision iff the
   distance from the centre to the nearest blocked square is < the radius.
 
-Blocked means ``grid.blocked(unknown="obstacle")``, and everything outside the map
-counts as blocked: a disc that pokes out of the map collides. Both report the same
+Blocked means the navigation map's blocked cells (:class:`~clearnav.grid.NavigationMap`,
+the same world the planner saw), and everything outside the map counts as blocked: a disc that pokes out of the map collides. Both report the same
 exact clearance (:meth:`ExactFootprint.clearance_m`): the distance in metres from
 the centre to the nearest blocked square or the map border, 0 inside one.
 """
@@ -25,8 +25,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from clearnav import _validate
-from clearnav.errors import MapError
-from clearnav.grid.clearance import ClearanceMap, clearance_map
+from clearnav.errors import ParameterError
+from clearnav.grid.navmap import NavigationMap, navigation_map
 from clearnav.grid.occupancy import OccupancyGrid
 
 __all__ = [
@@ -60,10 +60,12 @@ class Footprint(Protocol):
 
 
 class _ExactDistance:
-    """Exact point-to-blocked-square distances on one grid, with an EDT to bound the search."""
+    """Exact point-to-blocked-square distances on one map, bounded by its body clearance."""
 
-    def __init__(self, grid: OccupancyGrid, clearance: ClearanceMap | None) -> None:
-        self.blocked = np.ascontiguousarray(grid.blocked("obstacle"))
+    def __init__(self, world: NavigationMap | OccupancyGrid) -> None:
+        nav = world if isinstance(world, NavigationMap) else navigation_map(world)
+        grid = nav.grid
+        self.blocked = nav.blocked
         self.res = grid.resolution_m
         self.ox = grid.origin_x_m
         self.oy = grid.origin_y_m
@@ -71,26 +73,9 @@ class _ExactDistance:
         self.height = grid.height
         self.x_max = self.ox + self.width * self.res
         self.y_max = self.oy + self.height * self.res
-        self.diag_m = self.res * math.sqrt(2.0)
-        if clearance is None:
-            clearance = clearance_map(grid, metric="euclidean", unknown="obstacle")
-        elif clearance.shape != grid.shape:
-            raise MapError(
-                f"clearance map shape {clearance.shape} differs from the grid's {grid.shape}"
-            )
-        elif clearance.metric == "manhattan":
-            # L1 overestimates the Euclidean distance, so it cannot bound anything from below.
-            raise MapError(
-                "the clearance map must be 'euclidean' or 'chessboard' (a lower bound of "
-                "the Euclidean distance), got 'manhattan'"
-            )
-        elif not np.all(clearance.distance_cells[self.blocked] == 0.0):
-            raise MapError(
-                "the clearance map does not match the grid: some blocked cells (unknown "
-                "counted as obstacle) have clearance > 0; build it with unknown='obstacle'"
-            )
-        # Centre-to-centre distance in metres; inf where the map has no obstacle.
-        self.centre_m: NDArray[np.float64] = clearance.distance_cells * self.res
+        self.half_diag_m = 0.5 * self.res * math.sqrt(2.0)
+        # Cell centre to the nearest blocked square, metres; inf where the map has none.
+        self.body_m: NDArray[np.float64] = nav.body_clearance.distance_cells * self.res
 
     def border_m(self, x_m: float, y_m: float) -> float:
         """Distance to the map border (negative outside)."""
@@ -126,14 +111,13 @@ class _ExactDistance:
         i = math.floor((x_m - self.ox) / self.res)
         j = math.floor((y_m - self.oy) / self.res)
         i, j = min(i, self.width - 1), min(j, self.height - 1)  # a point on the far edge
-        centre = float(self.centre_m[j, i])
-        if centre == 0.0:
+        body = float(self.body_m[j, i])
+        if self.blocked[j, i]:
             return 0.0
-        # The nearest square is no farther than the EDT-nearest cell's centre
-        # (centre + half a diagonal), and its own centre lies within half a diagonal
-        # more: only cells whose centre is within centre + diag can win. Squares
-        # beyond the border distance cannot win either.
-        reach = min(centre + self.diag_m, border + 0.5 * self.diag_m)
+        # The point lies within half a diagonal of its cell centre, so the nearest
+        # square is no farther than body + half a diagonal: only squares that near
+        # can win. Squares beyond the border distance cannot win either.
+        reach = min(body + self.half_diag_m, border + self.half_diag_m)
         return min(border, self.to_blocked_within(x_m, y_m, reach))
 
 
@@ -142,22 +126,20 @@ class ExactFootprint:
 
     Parameters
     ----------
-    grid : OccupancyGrid
-        The map; blocked = ``grid.blocked(unknown="obstacle")``, outside = blocked.
-    radius_m : float
-        Robot radius, metres (> 0).
-    clearance : ClearanceMap, optional
-        A Euclidean (or chessboard) clearance map of the same grid, blocked cells
-        at 0, used as a quick accept. Computed once when omitted.
+    world : NavigationMap or OccupancyGrid
+        The world: blocked = the navigation map's blocked cells (an OccupancyGrid
+        is taken with the default policy, unknown = obstacle); outside the map is
+        always blocked.
+    radius_m : float, optional
+        Robot radius, metres (> 0); defaults to the navigation map's robot radius.
 
     Notes
     -----
-    Quick accept: if the EDT distance of the centre's cell, in metres, minus a
-    full cell diagonal is >= the radius, the disc is free. A full diagonal, not
-    half: the centre may sit anywhere in its cell (up to half a diagonal from the
-    cell centre) and the obstacle's square extends half a diagonal from its own
-    centre. Otherwise the blocked cells in the disc's bounding box are checked
-    exactly.
+    Quick accept: if the body clearance of the centre's cell (distance from the
+    cell centre to the nearest blocked square), in metres, minus half a cell
+    diagonal is >= the radius, the disc is free: the centre lies within half a
+    diagonal of its cell centre. Otherwise the blocked cells in the disc's
+    bounding box are checked exactly.
 
     Examples
     --------
@@ -167,12 +149,10 @@ class ExactFootprint:
     (1.0, False, True)
     """
 
-    def __init__(
-        self, grid: OccupancyGrid, radius_m: float, *, clearance: ClearanceMap | None = None
-    ) -> None:
-        self._radius = _validate.positive("radius_m", radius_m)
-        self._dist = _ExactDistance(grid, clearance)
-        self._accept_m = self._radius + self._dist.diag_m
+    def __init__(self, world: NavigationMap | OccupancyGrid, radius_m: float | None = None) -> None:
+        self._radius = _radius_of(world, radius_m)
+        self._dist = _ExactDistance(world)
+        self._accept_m = self._radius + self._dist.half_diag_m
 
     @property
     def radius_m(self) -> float:
@@ -190,7 +170,7 @@ class ExactFootprint:
             return True
         i = math.floor((x_m - d.ox) / d.res)
         j = math.floor((y_m - d.oy) / d.res)
-        if d.centre_m[j, i] >= self._accept_m:
+        if d.body_m[j, i] >= self._accept_m:
             return False
         return d.to_blocked_within(x_m, y_m, r) < r
 
@@ -212,28 +192,22 @@ class SampledFootprint:
 
     Parameters
     ----------
-    grid : OccupancyGrid
-        The map; blocked = ``grid.blocked(unknown="obstacle")``.
-    radius_m : float
-        Robot radius, metres (> 0).
+    world : NavigationMap or OccupancyGrid
+        As for :class:`ExactFootprint`.
+    radius_m : float, optional
+        Robot radius, metres (> 0); defaults to the navigation map's.
     rim_points : int
         Number of samples on the circle (>= 1).
-    clearance : ClearanceMap, optional
-        As for :class:`ExactFootprint`, used by :meth:`clearance_m` only.
     """
 
     def __init__(
-        self,
-        grid: OccupancyGrid,
-        radius_m: float,
+        self, world: NavigationMap | OccupancyGrid, radius_m: float | None = None,
         rim_points: int = 8,
-        *,
-        clearance: ClearanceMap | None = None,
-    ) -> None:
-        self._radius = _validate.positive("radius_m", radius_m)
+    ) -> None:  # fmt: skip
+        self._radius = _radius_of(world, radius_m)
         n = _validate.count("rim_points", rim_points)
         self._angles = tuple(math.tau * k / n for k in range(n))
-        self._dist = _ExactDistance(grid, clearance)
+        self._dist = _ExactDistance(world)
         self.rim_points = n
 
     @property
@@ -264,16 +238,26 @@ class SampledFootprint:
         return self._dist.clearance_m(x_m, y_m)
 
 
+def _radius_of(world: NavigationMap | OccupancyGrid, radius_m: float | None) -> float:
+    if radius_m is None:
+        if not isinstance(world, NavigationMap):
+            raise ParameterError("radius_m is required with an OccupancyGrid")
+        radius_m = world.robot_radius_m
+    return _validate.positive("radius_m", radius_m)
+
+
 def make_footprint(
     model: FootprintModel,
-    grid: OccupancyGrid,
-    radius_m: float,
+    world: NavigationMap | OccupancyGrid,
+    radius_m: float | None = None,
     *,
     rim_points: int = 8,
-    clearance: ClearanceMap | None = None,
 ) -> Footprint:
-    """A footprint by model name: ``"exact"`` or ``"sampled"`` (with ``rim_points``)."""
+    """A footprint by model name: ``"exact"`` or ``"sampled"`` (with ``rim_points``).
+
+    ``radius_m`` defaults to the navigation map's robot radius.
+    """
     _validate.choice("footprint", model, FOOTPRINT_MODELS)
     if model == "exact":
-        return ExactFootprint(grid, radius_m, clearance=clearance)
-    return SampledFootprint(grid, radius_m, rim_points, clearance=clearance)
+        return ExactFootprint(world, radius_m)
+    return SampledFootprint(world, radius_m, rim_points)

@@ -11,46 +11,12 @@ is larger than ``v/ω`` by the factor ``(ω·dt/2) / sin(ω·dt/2) ≈ 1 + (ω·
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 from clearnav import _validate
+from clearnav.robot.params import DiffDriveLimits
 from clearnav.robot.state import RobotState, VelocityCommand, wrap_angle
 
 __all__ = ["DiffDriveLimits", "step", "wrap_angle"]
-
-
-@dataclass(frozen=True, kw_only=True)
-class DiffDriveLimits:
-    """Velocity and acceleration limits of a differential-drive base.
-
-    Attributes
-    ----------
-    max_speed_mps : float
-        Largest forward speed, m/s (> 0).
-    max_reverse_speed_mps : float
-        Largest backward speed as a magnitude, m/s (>= 0; 0 = no reversing).
-    max_omega_radps : float
-        Largest yaw rate magnitude, rad/s (> 0).
-    max_accel_mps2 : float
-        Largest change of forward speed per second, m/s² (> 0).
-    max_alpha_radps2 : float
-        Largest change of yaw rate per second, rad/s² (> 0).
-    """
-
-    max_speed_mps: float = 1.0
-    max_reverse_speed_mps: float = 0.0
-    max_omega_radps: float = 2.0
-    max_accel_mps2: float = 2.0
-    max_alpha_radps2: float = 4.0
-
-    def __post_init__(self) -> None:
-        for name in ("max_speed_mps", "max_omega_radps", "max_accel_mps2", "max_alpha_radps2"):
-            object.__setattr__(self, name, _validate.positive(name, getattr(self, name)))
-        object.__setattr__(
-            self,
-            "max_reverse_speed_mps",
-            _validate.non_negative("max_reverse_speed_mps", self.max_reverse_speed_mps),
-        )
 
 
 def _clamp(value: float, low: float, high: float) -> float:

@@ -11,27 +11,24 @@ goal is reached, the robot collides (continuous contact longer than
 
 from __future__ import annotations
 
+import dataclasses
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from enum import Enum
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from clearnav import _validate
 from clearnav.control._path import as_path
 from clearnav.control.base import Controller
 from clearnav.errors import CellBlockedError, OutOfBoundsError, ParameterError
-from clearnav.grid.clearance import ClearanceMap
+from clearnav.grid.navmap import NavigationMap, navigation_map
 from clearnav.grid.occupancy import OccupancyGrid
-from clearnav.robot.footprint import (
-    FOOTPRINT_MODELS,
-    ExactFootprint,
-    FootprintModel,
-    make_footprint,
-)
-from clearnav.robot.state import RobotState
-from clearnav.sim.kinematics import DiffDriveLimits, step
+from clearnav.params import check, param
+from clearnav.robot.footprint import ExactFootprint, Footprint, FootprintModel, SampledFootprint
+from clearnav.robot.params import DiffDriveLimits, RobotParams
+from clearnav.robot.state import RobotState, VelocityCommand
+from clearnav.sim.kinematics import step
 from clearnav.sim.trace import SimTrace
 
 # A run records every step; this bounds its time and memory (a day at 20 Hz is 1.7 M steps).
@@ -51,58 +48,29 @@ class SimOutcome(str, Enum):
 
 @dataclass(frozen=True, kw_only=True)
 class SimParams:
-    """Settings of a closed-loop run.
+    """Settings of a closed-loop run (the robot itself is :class:`~clearnav.robot.RobotParams`)."""
 
-    Attributes
-    ----------
-    dt_s : float
-        Step length, seconds (0.05 = the paper's 20 Hz).
-    max_time_s : float
-        Simulated time budget, seconds.
-    robot_radius_m : float
-        Robot radius, metres.
-    footprint : {"exact", "sampled"}
-        Collision model (:mod:`clearnav.sim.footprint`); "sampled" is the paper's.
-    rim_points : int
-        Rim samples of the "sampled" model (the paper: 8).
-    limits : DiffDriveLimits
-        Speed and acceleration limits of the base.
-    goal_tolerance_m : float
-        The run counts as reached within this distance of the last path point,
-        metres (also when the controller reports the goal reached first).
-    stuck_time_s : float
-        The run is stuck when the robot moved less than ``stuck_distance_m`` over
-        this long, seconds.
-    stuck_distance_m : float
-        Displacement below which the robot makes no progress, metres.
-    max_contact_time_s : float
-        Continuous contact longer than this ends the run as collided, seconds.
-    """
-
-    dt_s: float = 0.05
-    max_time_s: float = 120.0
-    robot_radius_m: float = 0.2
-    footprint: FootprintModel = "exact"
-    rim_points: int = 8
-    limits: DiffDriveLimits = field(default_factory=DiffDriveLimits)
-    goal_tolerance_m: float = 0.25
-    stuck_time_s: float = 5.0
-    stuck_distance_m: float = 0.05
-    max_contact_time_s: float = 1.0
+    dt_s: float = param(0.05, unit="s", gt=0.0, le=10.0, metavar="S",
+                        public="dt", help="simulation step (0.05 = the paper's 20 Hz)")  # fmt: skip
+    max_time_s: float = param(120.0, unit="s", gt=0.0, metavar="S", public="max_time",
+                              help="simulated time budget")  # fmt: skip
+    footprint: FootprintModel = param(
+        "exact", help="collision model: the exact disc, or the paper's 9 sampled points"
+    )
+    rim_points: int = param(8, ge=1, le=4096, help="rim samples of the sampled footprint")
+    goal_tolerance_m: float = param(
+        0.25, unit="m", gt=0.0, help="the run counts as reached this close to the last path point"
+    )
+    stuck_time_s: float = param(5.0, unit="s", gt=0.0, help="no progress for this long = stuck")
+    stuck_distance_m: float = param(
+        0.05, unit="m", gt=0.0, help="displacement below which the robot makes no progress"
+    )
+    max_contact_time_s: float = param(
+        1.0, unit="s", ge=0.0, help="continuous contact longer than this ends the run (collided)"
+    )
 
     def __post_init__(self) -> None:
-        for name in ("dt_s", "max_time_s", "robot_radius_m", "goal_tolerance_m",
-                     "stuck_time_s", "stuck_distance_m"):  # fmt: skip
-            object.__setattr__(self, name, _validate.positive(name, getattr(self, name)))
-        object.__setattr__(
-            self,
-            "max_contact_time_s",
-            _validate.non_negative("max_contact_time_s", self.max_contact_time_s),
-        )
-        _validate.choice("footprint", self.footprint, FOOTPRINT_MODELS)
-        _validate.count("rim_points", self.rim_points)
-        if not isinstance(self.limits, DiffDriveLimits):
-            raise ParameterError(f"limits must be a DiffDriveLimits, got {self.limits!r}")
+        check(self)
         if self.dt_s > self.max_time_s:
             raise ParameterError(
                 f"dt_s ({self.dt_s!r}) must not exceed max_time_s ({self.max_time_s!r})"
@@ -141,6 +109,10 @@ class SimResult:
         nearest obstacle (negative = overlap), metres.
     cross_track_mean_m, cross_track_max_m : float
         Distance from each executed position to the planned path polyline, metres.
+    robot_radius_m : float
+        The robot's radius, metres.
+    clearance_m : (K,) float64
+        The exact clearance of the robot centre at every step, metres.
     """
 
     outcome: SimOutcome
@@ -155,22 +127,19 @@ class SimResult:
     mean_margin_m: float
     cross_track_mean_m: float
     cross_track_max_m: float
+    robot_radius_m: float
+    clearance_m: NDArray[np.float64]
 
     def summary(self) -> dict[str, float | int | str]:
-        """The scalar figures as a plain dict (for tables and JSON)."""
-        return {
-            "outcome": self.outcome.value,
-            "time_s": self.time_s,
-            "length_m": self.length_m,
-            "contacts": self.contacts,
-            "contact_time_s": self.contact_time_s,
-            "min_clearance_m": self.min_clearance_m,
-            "mean_clearance_m": self.mean_clearance_m,
-            "min_margin_m": self.min_margin_m,
-            "mean_margin_m": self.mean_margin_m,
-            "cross_track_mean_m": self.cross_track_mean_m,
-            "cross_track_max_m": self.cross_track_max_m,
-        }
+        """The scalar figures as a plain dict (for tables and JSON), in field order."""
+        out: dict[str, float | int | str] = {}
+        for f in dataclasses.fields(self):
+            value = getattr(self, f.name)
+            if isinstance(value, SimOutcome):
+                out[f.name] = value.value
+            elif isinstance(value, int | float):
+                out[f.name] = value
+        return out
 
 
 def cross_track_errors(
@@ -229,31 +198,122 @@ def _check_start(
         )
 
 
+def _robot_world(
+    world: NavigationMap | OccupancyGrid, robot: RobotParams | None
+) -> tuple[NavigationMap, RobotParams]:
+    """The navigation map and the robot, checked to describe the same robot."""
+    if isinstance(world, NavigationMap):
+        r = RobotParams(radius_m=world.robot_radius_m) if robot is None else robot
+        if r.radius_m != world.robot_radius_m:
+            raise ParameterError(
+                f"the navigation map was built for a robot of radius {world.robot_radius_m:g} m "
+                f"but the robot's radius is {r.radius_m:g} m; build it with robot_radius_m="
+                f"{r.radius_m:g}"
+            )
+        nav = world
+    elif isinstance(world, OccupancyGrid):
+        r = RobotParams() if robot is None else robot
+        nav = navigation_map(world, robot_radius_m=r.radius_m)
+    else:
+        raise ParameterError(
+            f"world must be a NavigationMap or an OccupancyGrid, got {type(world).__name__}"
+        )
+    if not isinstance(r, RobotParams):
+        raise ParameterError(f"robot must be a RobotParams, got {r!r}")
+    if r.radius_m <= 0.0:
+        raise ParameterError(f"the simulated robot needs a radius > 0 m, got {r.radius_m!r}")
+    return nav, r
+
+
+@dataclass
+class _Recorder:
+    """The per-step columns of a run, appended as it goes."""
+
+    xs: list[float]
+    ys: list[float]
+    yaws: list[float]
+    vs: list[float]
+    ws: list[float]
+    clear: list[float]
+    contact: list[bool]
+    cmd_v: list[float] = dataclasses.field(default_factory=list)
+    cmd_w: list[float] = dataclasses.field(default_factory=list)
+    look: list[tuple[float, float]] = dataclasses.field(default_factory=list)
+
+    @classmethod
+    def starting(cls, s: RobotState, clearance_m: float) -> _Recorder:
+        return cls([s.x_m], [s.y_m], [s.yaw_rad], [s.v_mps], [s.omega_radps], [clearance_m],
+                   [False])  # fmt: skip
+
+    def command(self, v: float, w: float) -> None:
+        self.cmd_v.append(v)
+        self.cmd_w.append(w)
+
+    def pose(self, s: RobotState, clearance_m: float, hit: bool) -> None:
+        self.xs.append(s.x_m)
+        self.ys.append(s.y_m)
+        self.yaws.append(s.yaw_rad)
+        self.vs.append(s.v_mps)
+        self.ws.append(s.omega_radps)
+        self.clear.append(clearance_m)
+        self.contact.append(hit)
+
+
+def _stopped_by(
+    p: SimParams, rec: _Recorder, k: int, contact_run: int, limits: tuple[int, int, int]
+) -> SimOutcome | None:
+    """Why the run ends before step ``k`` moves the robot, or None to go on."""
+    n_max, stuck_steps, contact_limit = limits
+    if contact_run > contact_limit:
+        return SimOutcome.COLLIDED
+    if k >= stuck_steps and math.hypot(rec.xs[k] - rec.xs[k - stuck_steps],
+                                       rec.ys[k] - rec.ys[k - stuck_steps]) < p.stuck_distance_m:  # fmt: skip
+        return SimOutcome.STUCK
+    if k + 1 >= n_max:
+        return SimOutcome.TIMED_OUT
+    return None
+
+
+def _advance(
+    state: RobotState, command: VelocityCommand, dt: float, limits: DiffDriveLimits,
+    footprint: Footprint,
+) -> tuple[RobotState, bool]:  # fmt: skip
+    """One kinematic step with the paper's contact rule: on contact only the turn applies."""
+    new = step(state, command, dt, limits)
+    hit = footprint.collides(new.x_m, new.y_m, new.yaw_rad)
+    if hit:
+        new = RobotState(x_m=state.x_m, y_m=state.y_m, yaw_rad=new.yaw_rad, v_mps=0.0,
+                         omega_radps=new.omega_radps)  # fmt: skip
+    return new, hit
+
+
 def simulate(
-    grid: OccupancyGrid,
+    world: NavigationMap | OccupancyGrid,
     path_world_m: ArrayLike,
     controller: Controller,
     start: RobotState,
     *,
+    robot: RobotParams | None = None,
     params: SimParams | None = None,
-    clearance: ClearanceMap | None = None,
 ) -> SimResult:
     """Run ``controller`` along ``path_world_m`` from ``start`` until the run ends.
 
     Parameters
     ----------
-    grid : OccupancyGrid
-        The world; blocked = ``grid.blocked(unknown="obstacle")``, outside = blocked.
+    world : NavigationMap or OccupancyGrid
+        The world the plan was made on (blocked cells, robot radius); outside the
+        map is blocked. An OccupancyGrid is taken with the default policy.
     path_world_m : (N, 2) float array
         The planned path, world metres, N >= 1 (e.g. ``PlanResult.path_world_m``).
     controller : Controller
         Reset at the start of the run, then called once per step.
     start : RobotState
         Initial pose and velocity.
+    robot : RobotParams, optional
+        Radius and base limits; defaults to the navigation map's radius with the
+        default limits. Its radius must equal the navigation map's.
     params : SimParams, optional
-        Step, budget, footprint and limits; defaults to ``SimParams()``.
-    clearance : ClearanceMap, optional
-        Euclidean clearance map of ``grid`` to reuse; computed once when omitted.
+        Step, budget, footprint model; defaults to ``SimParams()``.
 
     Returns
     -------
@@ -263,7 +323,7 @@ def simulate(
     Raises
     ------
     ParameterError
-        Empty or non-finite path, bad ``params``.
+        Empty or non-finite path, bad ``params``, a robot that differs from the map's.
     OutOfBoundsError
         The start position lies outside the map.
     CellBlockedError
@@ -272,108 +332,67 @@ def simulate(
     p = SimParams() if params is None else params
     if not isinstance(p, SimParams):
         raise ParameterError(f"params must be a SimParams, got {p!r}")
-    if not isinstance(grid, OccupancyGrid):
-        raise ParameterError(f"grid must be an OccupancyGrid, got {type(grid).__name__}")
+    nav, r = _robot_world(world, robot)
     path = as_path(path_world_m)
-    exact = ExactFootprint(grid, p.robot_radius_m, clearance=clearance)
-    footprint = (
-        exact
-        if p.footprint == "exact"
-        else make_footprint("sampled", grid, p.robot_radius_m, rim_points=p.rim_points,
-                            clearance=clearance)
-    )  # fmt: skip
-    _check_start(grid, start, p.robot_radius_m, exact)
-
-    dt = p.dt_s
-    n_max = math.floor(p.max_time_s / dt + 1e-9) + 1
-    stuck_steps = max(round(p.stuck_time_s / dt), 1)
-    contact_limit = math.floor(p.max_contact_time_s / dt + 1e-9)
-    goal_x, goal_y = float(path[-1, 0]), float(path[-1, 1])
-
-    xs, ys, yaws, vs, ws = (
-        [start.x_m],
-        [start.y_m],
-        [start.yaw_rad],
-        [start.v_mps],
-        [start.omega_radps],
+    exact = ExactFootprint(nav, r.radius_m)
+    footprint: Footprint = (
+        exact if p.footprint == "exact" else SampledFootprint(nav, r.radius_m, p.rim_points)
     )
-    cmd_v: list[float] = []
-    cmd_w: list[float] = []
-    look: list[tuple[float, float]] = []
-    contact = [False]
-    run = 0  # consecutive contact steps
+    _check_start(nav.grid, start, r.radius_m, exact)
+    dt = p.dt_s
+    limits = (
+        math.floor(p.max_time_s / dt + 1e-9) + 1,
+        max(round(p.stuck_time_s / dt), 1),
+        math.floor(p.max_contact_time_s / dt + 1e-9),
+    )
+    goal_x, goal_y = float(path[-1, 0]), float(path[-1, 1])
+    rec = _Recorder.starting(start, exact.clearance_m(start.x_m, start.y_m))
+    contact_run = 0
     state = start
     controller.reset()
-    outcome = SimOutcome.TIMED_OUT
     k = 0
     while True:
         out = controller.compute(state, path)
-        look.append(out.lookahead_m if out.lookahead_m is not None else (math.nan, math.nan))
-        if (
-            out.goal_reached
-            or math.hypot(state.x_m - goal_x, state.y_m - goal_y) <= p.goal_tolerance_m
-        ):
-            cmd_v.append(0.0)
-            cmd_w.append(0.0)
-            outcome = SimOutcome.REACHED
+        rec.look.append(out.lookahead_m if out.lookahead_m is not None else (math.nan, math.nan))
+        reached = out.goal_reached or (
+            math.hypot(state.x_m - goal_x, state.y_m - goal_y) <= p.goal_tolerance_m
+        )
+        outcome = SimOutcome.REACHED if reached else _stopped_by(p, rec, k, contact_run, limits)
+        if outcome is not None:
+            rec.command(0.0, 0.0)
             break
-        if run > contact_limit:
-            cmd_v.append(0.0)
-            cmd_w.append(0.0)
-            outcome = SimOutcome.COLLIDED
-            break
-        if (
-            k >= stuck_steps
-            and math.hypot(xs[k] - xs[k - stuck_steps], ys[k] - ys[k - stuck_steps])
-            < p.stuck_distance_m
-        ):
-            cmd_v.append(0.0)
-            cmd_w.append(0.0)
-            outcome = SimOutcome.STUCK
-            break
-        if k + 1 >= n_max:
-            cmd_v.append(0.0)
-            cmd_w.append(0.0)
-            break
-        cmd_v.append(out.command.v_mps)
-        cmd_w.append(out.command.omega_radps)
-        new = step(state, out.command, dt, p.limits)
-        hit = footprint.collides(new.x_m, new.y_m, new.yaw_rad)
-        if hit:
-            # The paper's rule: forward motion stops, rotation continues.
-            new = RobotState(x_m=state.x_m, y_m=state.y_m, yaw_rad=new.yaw_rad, v_mps=0.0,
-                             omega_radps=new.omega_radps)  # fmt: skip
-        run = run + 1 if hit else 0
-        state = new
+        rec.command(out.command.v_mps, out.command.omega_radps)
+        state, hit = _advance(state, out.command, dt, r.limits, footprint)
+        contact_run = contact_run + 1 if hit else 0
         k += 1
-        xs.append(new.x_m)
-        ys.append(new.y_m)
-        yaws.append(new.yaw_rad)
-        vs.append(new.v_mps)
-        ws.append(new.omega_radps)
-        contact.append(hit)
+        rec.pose(state, exact.clearance_m(state.x_m, state.y_m), hit)
+    return _result(outcome, rec, path, dt, r.radius_m)
 
-    n = len(xs)
-    x_arr = np.asarray(xs)
-    y_arr = np.asarray(ys)
-    contact_arr = np.asarray(contact, dtype=np.bool_)
+
+def _result(
+    outcome: SimOutcome, rec: _Recorder, path: NDArray[np.float64], dt: float, radius_m: float
+) -> SimResult:
+    """The trace and the figures of a finished run."""
+    n = len(rec.xs)
+    x_arr = np.asarray(rec.xs)
+    y_arr = np.asarray(rec.ys)
+    contact_arr = np.asarray(rec.contact, dtype=np.bool_)
     trace = SimTrace(
         t_s=np.arange(n, dtype=np.float64) * dt,
         x_m=x_arr,
         y_m=y_arr,
-        yaw_rad=np.asarray(yaws),
-        v_mps=np.asarray(vs),
-        omega_radps=np.asarray(ws),
-        cmd_v_mps=np.asarray(cmd_v),
-        cmd_omega_radps=np.asarray(cmd_w),
+        yaw_rad=np.asarray(rec.yaws),
+        v_mps=np.asarray(rec.vs),
+        omega_radps=np.asarray(rec.ws),
+        cmd_v_mps=np.asarray(rec.cmd_v),
+        cmd_omega_radps=np.asarray(rec.cmd_w),
         contact=contact_arr,
-        lookahead_m=np.asarray(look, dtype=np.float64).reshape(n, 2),
+        lookahead_m=np.asarray(rec.look, dtype=np.float64).reshape(n, 2),
         path_world_m=path.copy(),
         dt_s=dt,
     )
-    clear = np.array(
-        [exact.clearance_m(float(a), float(b)) for a, b in zip(x_arr, y_arr, strict=True)]
-    )
+    clear = np.asarray(rec.clear, dtype=np.float64)
+    clear.setflags(write=False)
     xte = cross_track_errors(np.column_stack([x_arr, y_arr]), path)
     rising = int(np.count_nonzero(contact_arr[1:] & ~contact_arr[:-1])) + int(contact_arr[0])
     return SimResult(
@@ -385,8 +404,10 @@ def simulate(
         contact_time_s=float(np.count_nonzero(contact_arr)) * dt,
         min_clearance_m=float(clear.min()),
         mean_clearance_m=float(clear.mean()),
-        min_margin_m=float(clear.min()) - p.robot_radius_m,
-        mean_margin_m=float(clear.mean()) - p.robot_radius_m,
+        min_margin_m=float(clear.min()) - radius_m,
+        mean_margin_m=float(clear.mean()) - radius_m,
         cross_track_mean_m=float(xte.mean()),
         cross_track_max_m=float(xte.max()),
+        robot_radius_m=radius_m,
+        clearance_m=clear,
     )

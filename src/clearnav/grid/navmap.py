@@ -1,0 +1,297 @@
+"""The navigation map: the world as the robot sees it, built once and shared.
+
+One :class:`NavigationMap` holds the occupancy grid, the policy that says what is
+blocked (unknown cells, the space beyond the map edge), the clearance map of that
+policy and the robot's clearance floor. Planners, controllers, the simulator,
+figures, bags and benchmarks all take it, so none of them can see a different
+world from the others (a planner that thought the map edge was open once sent the
+robot along column 0 into what the simulator rightly treats as a wall).
+
+Two distances, two questions:
+
+- ``clearance`` (the policy's metric, measured between cell *centres*, the
+  paper's quantity) drives the penalty and the reported metrics;
+- ``body_clearance`` (exact Euclidean distance from a cell centre to the nearest
+  blocked cell *square*, i.e. to the obstacle's edge) decides where a disc robot
+  of radius R fits: a cell is passable when it is ≥ R / resolution. Because grid
+  steps join cell centres and the planners check both cells beside a diagonal
+  step, every point of every step then keeps the exact disc clear (the minimum
+  distance along a step is reached at an endpoint or at the shared corner, and
+  the corner is no closer than the nearest of the four cells around it).
+
+``d_min`` (cells) instead sets a literal floor on the centre clearance, the
+paper's meaning, with no such guarantee.
+"""
+
+from __future__ import annotations
+
+import time
+import weakref
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+from clearnav import _validate
+from clearnav.errors import ParameterError
+from clearnav.grid.clearance import ClearanceMap, Metric, clearance_map, edge_clearance_map
+from clearnav.grid.occupancy import OccupancyGrid, UnknownPolicy
+from clearnav.params import check, param
+
+__all__ = [
+    "BORDER_POLICIES",
+    "BorderPolicy",
+    "ClearanceParams",
+    "NavigationMap",
+    "navigation_map",
+]
+
+BorderPolicy = Literal["open", "obstacle"]
+BORDER_POLICIES: tuple[BorderPolicy, ...] = ("open", "obstacle")
+
+
+@dataclass(frozen=True, kw_only=True)
+class ClearanceParams:
+    """What counts as blocked and how clearance is measured."""
+
+    metric: Metric = param(
+        "euclidean",
+        public="clearance",
+        help="clearance metric: exact Euclidean, or the paper's Manhattan BFS, or chessboard",
+    )
+    unknown: UnknownPolicy = param(
+        "obstacle", help="unknown cells are obstacles (safe) or free (the paper)"
+    )
+    border: BorderPolicy | None = param(
+        None,
+        help="the space beyond the map edge: an obstacle, or open (the paper)",
+        none_means="as --unknown (outside the map is unknown space)",
+    )
+    # 0.1 m: the smallest margin at which all four controllers follow A* plans on the
+    # built-in scenarios without a contact (their cross-track error reaches 0.15 m at
+    # the staircase corners of grid paths); 0.05 m leaves 4 of 48 runs colliding.
+    safety_margin_m: float = param(
+        0.1,
+        public="safety_margin",
+        unit="m",
+        ge=0.0,
+        le=1e3,
+        metavar="M",
+        help="extra distance kept beyond the robot radius for tracking and localisation error "
+        "(like Nav2's footprint_padding)",
+    )
+    d_min: float | None = param(
+        None,
+        unit="cells",
+        ge=0.0,
+        metavar="CELLS",
+        help="literal floor on the centre-to-centre clearance; overrides the robot radius "
+        "(no footprint guarantee)",
+        none_means="from the robot radius, measured to obstacle edges",
+    )
+
+    def __post_init__(self) -> None:
+        check(self)
+
+    @property
+    def border_is_obstacle(self) -> bool:
+        """Whether the ring just outside the map counts as an obstacle."""
+        if self.border is None:
+            return self.unknown == "obstacle"
+        return self.border == "obstacle"
+
+
+@dataclass(frozen=True, eq=False)
+class NavigationMap:
+    """A grid with its blocked mask, clearance maps and the robot's clearance floor.
+
+    Build it with :meth:`build` (or :func:`navigation_map`, which caches). All
+    arrays are (H, W), indexed ``[y, x]``, read-only.
+
+    Attributes
+    ----------
+    grid : OccupancyGrid
+        The map.
+    params : ClearanceParams
+        The policy it was built with.
+    robot_radius_m : float
+        Radius of the robot the floor is for, metres (0 = a point).
+    blocked : (H, W) bool
+        Occupied cells, plus unknown ones when ``params.unknown == "obstacle"``.
+    clearance : ClearanceMap
+        Centre-to-centre clearance in the policy's metric, cells.
+    body_clearance : ClearanceMap
+        Exact distance from each cell centre to the nearest blocked square (and to
+        the map edge when the border is an obstacle), cells.
+    min_clearance_cells : float
+        The floor: a cell is passable when it is free and its floor distance
+        (``body_clearance`` for a radius, ``clearance`` for ``d_min``) is >= this:
+        ``(robot_radius_m + params.safety_margin_m) / resolution``, or ``d_min``.
+    floor_to : {"edges", "centres"}
+        Which distance the floor applies to.
+    build_ms : float
+        Time spent computing the clearance maps, milliseconds.
+
+    Examples
+    --------
+    >>> occ = np.zeros((5, 5), dtype=bool); occ[2, 2] = True
+    >>> policy = ClearanceParams(safety_margin_m=0.0)
+    >>> nav = NavigationMap.build(OccupancyGrid(occ), policy, robot_radius_m=0.6)
+    >>> nav.passable.astype(int)
+    array([[0, 0, 0, 0, 0],
+           [0, 1, 0, 1, 0],
+           [0, 0, 0, 0, 0],
+           [0, 1, 0, 1, 0],
+           [0, 0, 0, 0, 0]])
+    """
+
+    grid: OccupancyGrid
+    params: ClearanceParams
+    robot_radius_m: float
+    blocked: NDArray[np.bool_]
+    clearance: ClearanceMap
+    body_clearance: ClearanceMap
+    min_clearance_cells: float
+    floor_to: Literal["edges", "centres"]
+    build_ms: float
+
+    @classmethod
+    def build(
+        cls,
+        grid: OccupancyGrid,
+        params: ClearanceParams | None = None,
+        *,
+        robot_radius_m: float = 0.0,
+    ) -> NavigationMap:
+        """Compute the clearance maps of ``grid`` under ``params`` for a robot of that radius."""
+        if not isinstance(grid, OccupancyGrid):
+            raise ParameterError(f"grid must be an OccupancyGrid, got {type(grid).__name__}")
+        p = ClearanceParams() if params is None else params
+        if not isinstance(p, ClearanceParams):
+            raise ParameterError(f"params must be a ClearanceParams, got {p!r}")
+        radius = _radius(robot_radius_m)
+        border = p.border_is_obstacle
+        t0 = time.perf_counter()
+        centre = clearance_map(grid, metric=p.metric, unknown=p.unknown, border_is_obstacle=border)
+        body = edge_clearance_map(grid, unknown=p.unknown, border_is_obstacle=border)
+        build_ms = (time.perf_counter() - t0) * 1e3
+        blocked = np.ascontiguousarray(grid.blocked(p.unknown))
+        blocked.setflags(write=False)
+        if p.d_min is not None:
+            floor, floor_to = float(p.d_min), "centres"
+        else:
+            floor, floor_to = _floor_cells(radius, p.safety_margin_m, grid.resolution_m), "edges"
+        return cls(
+            grid=grid,
+            params=p,
+            robot_radius_m=radius,
+            blocked=blocked,
+            clearance=centre,
+            body_clearance=body,
+            min_clearance_cells=floor,
+            floor_to=floor_to,  # type: ignore[arg-type]  # one of the two literals above
+            build_ms=build_ms,
+        )
+
+    @property
+    def border_is_obstacle(self) -> bool:
+        """Whether the map edge counts as an obstacle edge."""
+        return self.params.border_is_obstacle
+
+    @property
+    def floor_distance(self) -> NDArray[np.float64]:
+        """(H, W) float64 cells: the distance the floor is compared with."""
+        source = self.body_clearance if self.floor_to == "edges" else self.clearance
+        return source.distance_cells
+
+    @property
+    def passable(self) -> NDArray[np.bool_]:
+        """(H, W) bool: free cells whose floor distance is at least the floor."""
+        free = ~self.blocked
+        if self.min_clearance_cells > 0.0:
+            free &= self.floor_distance >= self.min_clearance_cells
+        return free
+
+    @property
+    def guarantees_footprint(self) -> bool:
+        """True when a path through passable cells keeps the robot's disc clear."""
+        return self.floor_to == "edges"
+
+    def with_radius(self, robot_radius_m: float) -> NavigationMap:
+        """The same map and policy for another robot radius (the clearance maps are shared).
+
+        ``build_ms`` stays the time the shared maps took to compute.
+        """
+        radius = _radius(robot_radius_m)
+        floor = (
+            _floor_cells(radius, self.params.safety_margin_m, self.grid.resolution_m)
+            if self.floor_to == "edges"
+            else self.min_clearance_cells
+        )
+        return NavigationMap(
+            grid=self.grid, params=self.params, robot_radius_m=radius, blocked=self.blocked,
+            clearance=self.clearance, body_clearance=self.body_clearance,
+            min_clearance_cells=floor, floor_to=self.floor_to, build_ms=self.build_ms,
+        )  # fmt: skip
+
+    def __repr__(self) -> str:
+        g = self.grid
+        border = "obstacle" if self.border_is_obstacle else "open"
+        return (
+            f"NavigationMap({g.name or 'map'} {g.width}x{g.height} at {g.resolution_m:g} m/cell, "
+            f"{self.params.metric}, unknown {self.params.unknown}, border {border}, robot "
+            f"{self.robot_radius_m:g} m, floor {self.min_clearance_cells:g} cells to "
+            f"{self.floor_to})"
+        )
+
+
+def _floor_cells(radius_m: float, margin_m: float, resolution_m: float) -> float:
+    """(radius + margin) / resolution, rounded to 1e-9 cells.
+
+    Metre inputs are decimal while the clearances are exact (square roots of
+    quarter-integers): (0.2 + 0.1) / 0.2 is 1.5000000000000002 in floating point and
+    would close every cell at exactly 1.5. The rounding moves the floor by at most
+    5e-10 cells.
+    """
+    return round((radius_m + margin_m) / resolution_m, 9)
+
+
+def _radius(value: float) -> float:
+    return _validate.non_negative("robot_radius_m", value)
+
+
+# Maps built per grid object, at most a few per grid: a CLI command, a bench or a
+# server asks for the same map many times.
+_CACHE: weakref.WeakKeyDictionary[OccupancyGrid, dict[tuple[ClearanceParams, float], NavigationMap]]
+_CACHE = weakref.WeakKeyDictionary()
+_PER_GRID = 4
+
+
+def navigation_map(
+    grid: OccupancyGrid,
+    params: ClearanceParams | None = None,
+    *,
+    robot_radius_m: float = 0.0,
+) -> NavigationMap:
+    """:meth:`NavigationMap.build`, cached per grid object (the grid is immutable).
+
+    A second request for another robot radius under the same policy reuses the
+    clearance maps.
+    """
+    p = ClearanceParams() if params is None else params
+    radius = _radius(robot_radius_m)
+    entries = _CACHE.setdefault(grid, {})
+    key = (p, radius)
+    if key in entries:
+        return entries[key]
+    same_policy = next((m for (q, _r), m in entries.items() if q == p), None)
+    nav = (
+        same_policy.with_radius(radius)
+        if same_policy is not None
+        else NavigationMap.build(grid, p, robot_radius_m=radius)
+    )
+    if len(entries) >= _PER_GRID:
+        entries.pop(next(iter(entries)))
+    entries[key] = nav
+    return nav

@@ -1,0 +1,67 @@
+"""The planning knobs: how to search and what the penalty is, each default written once."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+from clearnav.params import check, param
+from clearnav.planning.heuristics import Connectivity, HeuristicName
+
+__all__ = ["PENALTY_MODES", "PLANNER_NAMES", "PenaltyMode", "PenaltyParams", "PlannerName",
+           "SearchParams"]  # fmt: skip
+
+PenaltyMode = Literal["path", "priority"]
+PENALTY_MODES: tuple[PenaltyMode, ...] = ("path", "priority")
+PlannerName = Literal["clearance-astar", "astar", "dijkstra", "bfs", "gbfs"]
+PLANNER_NAMES: tuple[PlannerName, ...] = ("clearance-astar", "astar", "dijkstra", "bfs", "gbfs")
+
+
+@dataclass(frozen=True, kw_only=True)
+class PenaltyParams:
+    """The clearance penalty of Clearance A*: λ/(d + 1) per cell of clearance d (cells)."""
+
+    weight: float = param(
+        8.0,
+        public="lambda",
+        ge=0.0,
+        le=1e6,
+        metavar="L",
+        help="penalty weight λ of Clearance A* (the paper's recommended 8)",
+    )
+    penalty: PenaltyMode = param(
+        "path",
+        help="path: each step costs length × (1 + λ/(d+1)), optimal for that cost; "
+        "priority: the paper's formula, λ/(d+1) added to f only",
+    )
+
+    def __post_init__(self) -> None:
+        check(self)
+
+
+@dataclass(frozen=True, kw_only=True)
+class SearchParams:
+    """Which planner, on which neighbourhood, with which heuristic and budget."""
+
+    planner: PlannerName = param("clearance-astar", help="search strategy")
+    connectivity: Connectivity = param(8, help="neighbourhood: 4 or 8 cells")
+    corner_cutting: bool = param(
+        False, help="allow a diagonal step past an obstacle's corner (never into the robot's "
+        "clearance band)"
+    )  # fmt: skip
+    heuristic: HeuristicName | None = param(
+        None, help="A* heuristic", none_means="octile (8-connected), manhattan (4-connected)"
+    )
+    max_expansions: int | None = param(
+        None, ge=1, metavar="N", help="search budget; running out is a status, not an error",
+        none_means="no limit",
+    )  # fmt: skip
+    compat: Literal["seed"] | None = param(
+        None,
+        help="seed: the paper's planner bit for bit (Manhattan clearance, f-only penalty, "
+        "open border, unknown free); reproduces its results table",
+        none_means="clearnav's planners",
+    )
+
+    def __post_init__(self) -> None:
+        check(self)

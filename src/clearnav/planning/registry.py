@@ -1,0 +1,283 @@
+"""The planners by name: what each one takes, and one way to run any of them.
+
+:data:`PLANNERS` is read by the command line (which flags a planner accepts), by
+:class:`GridPlanner` and by the benchmarks, so no caller decides that by hand.
+Every planner keeps the clearance floor of the map it is given: on a
+:class:`~clearnav.grid.NavigationMap` built for a robot radius, A* plans are as
+legal for the robot as Clearance A*'s.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from types import MappingProxyType
+
+from clearnav.errors import ParameterError
+from clearnav.grid.clearance import ClearanceMap, Metric
+from clearnav.grid.navmap import NavigationMap
+from clearnav.grid.occupancy import UnknownPolicy
+from clearnav.planning.heuristics import Connectivity, HeuristicName
+from clearnav.planning.params import PenaltyMode, PenaltyParams, PlannerName, SearchParams
+from clearnav.planning.result import PlanResult
+from clearnav.planning.search import (
+    GridInput,
+    _Prepared,
+    _Workspace,
+    astar,
+    bfs,
+    clearance_astar,
+    dijkstra,
+    greedy_best_first,
+    prepare,
+    world_of,
+)
+
+__all__ = ["PLANNERS", "GridPlanner", "PlannerInfo", "plan"]
+
+
+@dataclass(frozen=True)
+class PlannerInfo:
+    """What a planner is and which options it takes.
+
+    Attributes
+    ----------
+    name : str
+        The name on the command line and in results.
+    function : callable
+        The one-shot function ``f(grid, start, goal, **options) -> PlanResult``.
+    summary : str
+        One line for ``--help``.
+    heuristic : bool
+        Takes a ``heuristic`` (A*, greedy best-first).
+    penalty : bool
+        Takes the clearance penalty (λ and its mode).
+    optimal : str
+        When its paths are optimal for its cost.
+    """
+
+    name: PlannerName
+    function: Callable[..., PlanResult]
+    summary: str
+    heuristic: bool
+    penalty: bool
+    optimal: str
+    g_weight: float = 1.0
+    bfs: bool = False
+    allow_inadmissible: bool = False
+
+    @property
+    def clearance_floor(self) -> bool:
+        """Every planner keeps the map's clearance floor (the robot's, on a NavigationMap)."""
+        return True
+
+
+PLANNERS: Mapping[PlannerName, PlannerInfo] = MappingProxyType(
+    {
+        "clearance-astar": PlannerInfo(
+            "clearance-astar",
+            clearance_astar,
+            "A* with the clearance penalty λ/(d+1): keeps away from obstacles",
+            heuristic=True,
+            penalty=True,
+            optimal="for its penalised cost (penalty=path)",
+        ),
+        "astar": PlannerInfo(
+            "astar",
+            astar,
+            "shortest path, A*",
+            heuristic=True,
+            penalty=False,
+            optimal="with an admissible heuristic",
+        ),
+        "dijkstra": PlannerInfo(
+            "dijkstra",
+            dijkstra,
+            "shortest path, uniform-cost search",
+            heuristic=False,
+            penalty=False,
+            optimal="always",
+        ),
+        "bfs": PlannerInfo(
+            "bfs",
+            bfs,
+            "fewest steps, breadth-first",
+            heuristic=False,
+            penalty=False,
+            optimal="4-connected only",
+            bfs=True,
+        ),
+        "gbfs": PlannerInfo(
+            "gbfs",
+            greedy_best_first,
+            "greedy best-first: fast, not shortest",
+            heuristic=True,
+            penalty=False,
+            optimal="never",
+            g_weight=0.0,
+            allow_inadmissible=True,
+        ),
+    }
+)
+
+
+def planner_info(name: str) -> PlannerInfo:
+    """The registry entry of ``name``, or ParameterError listing the valid names."""
+    if name not in PLANNERS:
+        raise ParameterError(f"planner must be one of {', '.join(PLANNERS)}; got {name!r}")
+    return PLANNERS[name]  # type: ignore[index]  # checked just above
+
+
+class GridPlanner:
+    """Plans many queries on one map: the map-dependent work is done once.
+
+    ``GridPlanner(nav, "clearance-astar", weight=8)`` builds the padded cost
+    arrays once; :meth:`plan` then runs one query. Each result equals the one-shot
+    function's, with ``time_ms`` counting the query alone (``prep_ms`` holds the
+    rest). Options a planner does not take (``weight`` for A*) are refused.
+
+    >>> import numpy as np
+    >>> corridor = np.zeros((5, 7), dtype=bool)
+    >>> corridor[0, :] = corridor[4, :] = True
+    >>> planner = GridPlanner(corridor, "clearance-astar", weight=8)
+    >>> planner.plan((0, 1), (6, 1)).path_cells[:, 1].tolist()
+    [1, 2, 2, 2, 2, 2, 1]
+    >>> planner.plan((0, 3), (6, 3)).path_cells[:, 1].tolist()
+    [3, 2, 2, 2, 2, 2, 3]
+    """
+
+    def __init__(
+        self,
+        grid: GridInput,
+        planner: str = "clearance-astar",
+        *,
+        weight: float | None = None,
+        penalty: PenaltyMode | None = None,
+        min_clearance: float | None = None,
+        clearance: ClearanceMap | None = None,
+        metric: Metric | None = None,
+        border_is_obstacle: bool | None = None,
+        connectivity: Connectivity = 8,
+        corner_cutting: bool = False,
+        heuristic: HeuristicName | None = None,
+        unknown: UnknownPolicy | None = None,
+        allow_inadmissible: bool = False,
+    ) -> None:
+        info = planner_info(planner)
+        pen: PenaltyParams | None = None
+        if info.penalty:
+            default = PenaltyParams()
+            pen = PenaltyParams(
+                weight=default.weight if weight is None else weight,
+                penalty=default.penalty if penalty is None else penalty,
+            )
+        else:
+            _refuse(info, weight=weight, penalty=penalty, clearance=clearance, metric=metric,
+                    border_is_obstacle=border_is_obstacle)  # fmt: skip
+        if not info.heuristic:
+            _refuse(info, heuristic=heuristic)
+        if allow_inadmissible and info.name != "astar":
+            _refuse(info, allow_inadmissible=allow_inadmissible)
+        if info.name == "gbfs" and heuristic == "zero":
+            raise ParameterError("heuristic 'zero' gives greedy best-first search no direction")
+        world = world_of(grid, unknown=unknown, min_clearance=min_clearance, clearance=clearance,
+                         metric=metric, border_is_obstacle=border_is_obstacle,
+                         needs_clearance=info.penalty)  # fmt: skip
+        self._prepared: _Prepared = prepare(
+            world,
+            planner=info.name,
+            connectivity=connectivity,
+            corner_cutting=corner_cutting,
+            heuristic=heuristic if info.heuristic else "zero",
+            g_weight=info.g_weight,
+            allow_inadmissible=allow_inadmissible or info.allow_inadmissible,
+            penalty=pen,
+            bfs=info.bfs,
+        )
+        self._workspace = _Workspace(self._prepared.passable.shape[0])
+        self.planner = info.name
+
+    @classmethod
+    def from_params(
+        cls,
+        nav: NavigationMap,
+        search: SearchParams | None = None,
+        penalty: PenaltyParams | None = None,
+    ) -> GridPlanner:
+        """A planner on a navigation map from the parameter objects (the CLI's path)."""
+        s = SearchParams() if search is None else search
+        if s.compat is not None:
+            raise ParameterError("GridPlanner does not run --compat seed; use plan()")
+        info = planner_info(s.planner)
+        p = PenaltyParams() if penalty is None else penalty
+        return cls(
+            nav,
+            s.planner,
+            weight=p.weight if info.penalty else None,
+            penalty=p.penalty if info.penalty else None,
+            connectivity=s.connectivity,
+            corner_cutting=s.corner_cutting,
+            heuristic=s.heuristic if info.heuristic else None,
+        )
+
+    @property
+    def grid(self) -> object:
+        """The occupancy grid planned on."""
+        return self._prepared.world.grid
+
+    @property
+    def prep_ms(self) -> float:
+        """Time spent building the map-dependent arrays (clearance map apart), ms."""
+        return self._prepared.prep_ms
+
+    def plan(
+        self, start: tuple[int, int], goal: tuple[int, int], *, max_expansions: int | None = None
+    ) -> PlanResult:
+        """One query; raises the same typed errors as the one-shot functions.
+
+        The planner reuses its search arrays between queries: use one planner per
+        thread.
+        """
+        return self._prepared.run(start, goal, max_expansions, 0.0, self._workspace)
+
+
+def _refuse(info: PlannerInfo, **given: object) -> None:
+    bad = [k for k, v in given.items() if v is not None and v is not False]
+    if bad:
+        raise ParameterError(
+            f"planner {info.name!r} takes no {', '.join(bad)} (the clearance penalty belongs "
+            "to clearance-astar, heuristics to astar and gbfs)"
+        )
+
+
+def plan(
+    nav: NavigationMap,
+    start: tuple[int, int],
+    goal: tuple[int, int],
+    *,
+    search: SearchParams | None = None,
+    penalty: PenaltyParams | None = None,
+) -> PlanResult:
+    """One query on a navigation map, any planner, from the parameter objects.
+
+    ``search.compat == "seed"`` runs the paper's planner on the map's grid with
+    the map's floor (the navigation map should then use the seed policy:
+    Manhattan, unknown free, open border).
+    """
+    s = SearchParams() if search is None else search
+    p = PenaltyParams() if penalty is None else penalty
+    if s.compat == "seed":
+        from clearnav.planning.seed import seed_clearance_astar
+
+        if s.planner not in ("astar", "clearance-astar"):
+            raise ParameterError("compat='seed' reproduces astar and clearance-astar only")
+        return seed_clearance_astar(
+            nav.grid,
+            start,
+            goal,
+            weight=p.weight if s.planner == "clearance-astar" else 0.0,
+            min_clearance=nav.min_clearance_cells,
+            clearance=nav.clearance,
+            max_expansions=s.max_expansions,
+        )
+    return GridPlanner.from_params(nav, s, p).plan(start, goal, max_expansions=s.max_expansions)
