@@ -92,21 +92,28 @@ class ParamSpec:
         return "--" + self.public.replace("_", "-")
 
     def describe(self) -> str:
-        """Help text with the unit, the bounds and the default, for ``--help``."""
-        parts = [self.help]
+        """Help text with the unit, the bounds and the default, for ``--help``.
+
+        >>> ParamSpec(name="dt_s", public="dt", kind="float", default=0.05, unit="s",
+        ...           help="simulation step", ge=None, gt=0.0, le=10.0, lt=None, choices=None,
+        ...           nullable=False, none_means="", metavar=None).describe()
+        'simulation step [s] (in (0, 10]); default: 0.05'
+        """
+        text = self.help
         if self.unit:
-            parts.append(f"[{self.unit}]")
+            text += f" [{self.unit}]"
         rule = self.rule()
         if rule:
-            parts.append(f"({rule})")
+            text += f" ({rule})"
         if self.default is None:
-            parts.append(f"default: {self.none_means or 'none'}")
+            default = self.none_means or "none"
         elif self.kind == "bool":
-            parts.append(f"default: {'on' if self.default else 'off'}")
+            default = "on" if self.default else "off"
+        elif self.kind == "float":
+            default = f"{self.default:g}"
         else:
-            parts.append(f"default: {self.default:g}" if self.kind == "float" else
-                         f"default: {self.default}")  # fmt: skip
-        return " ".join(parts)
+            default = str(self.default)
+        return f"{text}; default: {default}"
 
     def rule(self) -> str:
         """The range rule as text, e.g. ``>= 0``, ``in (0, 1]``."""
