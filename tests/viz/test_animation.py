@@ -10,7 +10,7 @@ import pytest
 from PIL import Image
 
 from clearnav.errors import ParameterError
-from clearnav.grid import OccupancyGrid, clearance_map
+from clearnav.grid import OccupancyGrid, navigation_map
 from clearnav.sim import SimTrace
 from clearnav.viz.animation import animate_run, ffmpeg_path, frame_indices, plot_run
 
@@ -43,7 +43,7 @@ def test_frame_indices_cap_and_ends() -> None:
 
 def test_gif_is_small_and_capped(tmp_path: Path) -> None:
     grid, trace = _scene()
-    out = animate_run(grid, clearance_map(grid), trace, tmp_path / "run.gif", robot_radius_m=0.2,
+    out = animate_run(navigation_map(grid), trace, tmp_path / "run.gif", robot_radius_m=0.2,
                       max_frames=30, max_pixels=320)  # fmt: skip
     with Image.open(out) as gif:
         assert gif.n_frames <= 30
@@ -54,14 +54,14 @@ def test_gif_is_small_and_capped(tmp_path: Path) -> None:
 @pytest.mark.skipif(ffmpeg_path() is None, reason="no ffmpeg: install the video extra")
 def test_mp4(tmp_path: Path) -> None:
     grid, trace = _scene(40)
-    out = animate_run(grid, clearance_map(grid), trace, tmp_path / "run.mp4", robot_radius_m=0.2)
+    out = animate_run(navigation_map(grid), trace, tmp_path / "run.mp4", robot_radius_m=0.2)
     assert out.read_bytes()[4:8] == b"ftyp"
 
 
 def test_run_figure(tmp_path: Path) -> None:
     grid, trace = _scene()
     clear = np.linspace(1.0, 0.3, len(trace))
-    out = plot_run(grid, clearance_map(grid), trace, tmp_path / "run.png", robot_radius_m=0.2,
+    out = plot_run(navigation_map(grid), trace, tmp_path / "run.png", robot_radius_m=0.2,
                    executed_clearance_m=clear)  # fmt: skip
     assert out.read_bytes()[:4] == b"\x89PNG"
 
@@ -72,10 +72,10 @@ def test_run_figure(tmp_path: Path) -> None:
 def test_bad_animation_paths(tmp_path: Path, name: str, fragment: str) -> None:
     grid, trace = _scene(10)
     with pytest.raises(ParameterError, match=fragment):
-        animate_run(grid, clearance_map(grid), trace, tmp_path / name, robot_radius_m=0.2)
+        animate_run(navigation_map(grid), trace, tmp_path / name, robot_radius_m=0.2)
 
 
 def test_bad_radius(tmp_path: Path) -> None:
     grid, trace = _scene(10)
     with pytest.raises(ParameterError, match="robot_radius_m"):
-        animate_run(grid, clearance_map(grid), trace, tmp_path / "a.gif", robot_radius_m=-math.inf)
+        animate_run(navigation_map(grid), trace, tmp_path / "a.gif", robot_radius_m=-math.inf)

@@ -25,7 +25,7 @@ _DRAW = textwrap.dedent(
     before = matplotlib.get_backend()
     import clearnav.viz
     import clearnav.viz.animation, clearnav.viz.movingai_summary, clearnav.viz.runs
-    from clearnav.grid import OccupancyGrid, clearance_map
+    from clearnav.grid import OccupancyGrid, navigation_map
     from clearnav.planning import astar
     from clearnav.sim import SimTrace
     from clearnav.viz import plot_plan
@@ -33,8 +33,8 @@ _DRAW = textwrap.dedent(
 
     out = Path(sys.argv[1])
     grid = OccupancyGrid(np.eye(5, dtype=bool)[::-1], resolution_m=0.5)
-    clearance = clearance_map(grid)
-    plot_plan(grid, clearance, {"A*": astar(grid, (0, 0), (4, 4))}, out / "plan.png")
+    clearance = navigation_map(grid)
+    plot_plan(clearance, {"A*": astar(grid, (0, 0), (4, 4))}, out / "plan.png")
     n = 4
     x = np.linspace(0.2, 2.2, n)
     y = np.full(n, 0.3)
@@ -44,7 +44,7 @@ _DRAW = textwrap.dedent(
         contact=np.zeros(n, dtype=bool), lookahead_m=np.column_stack([x, y]),
         path_world_m=np.column_stack([x, y]), dt_s=0.1,
     )
-    animate_run(grid, clearance, trace, out / "run.gif", robot_radius_m=0.2, max_pixels=160)
+    animate_run(clearance, trace, out / "run.gif", robot_radius_m=0.2, max_pixels=160)
     print(json.dumps({
         "before": before,
         "after": matplotlib.get_backend(),

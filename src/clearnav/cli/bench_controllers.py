@@ -132,6 +132,6 @@ def _figures(
         if not panels:
             continue
         grid = get_scenario(scenario).grid
-        plot_runs(grid, navigation_map(grid).clearance, panels,
+        plot_runs(navigation_map(grid), panels,
                   folder / f"controllers_{scenario}.png",
                   title=f"{scenario}: executed paths by controller")  # fmt: skip

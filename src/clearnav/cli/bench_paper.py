@@ -190,8 +190,7 @@ def write_figures(table: BenchTable, folder: Path, prefix: str) -> list[Path]:
             paths[_label(r)] = result
         written.append(
             plot_plan(
-                s.grid,
-                cmap,
+                nav,
                 paths,
                 folder / f"{prefix}_{info.name}.png",
                 title=f"{info.title}: paths by planner and λ"

@@ -68,8 +68,7 @@ def run(args: argparse.Namespace) -> int:
     from clearnav.viz import plot_plan
 
     figure = plot_plan(
-        grid,
-        cmap,
+        nav,
         rows,
         out / "open_world.png",
         title="Open World: A* grazes the robot's clearance floor, Clearance A* keeps clear",

@@ -268,8 +268,7 @@ def run(args: argparse.Namespace) -> int:
             "" if outcome.weight is None else f" λ={outcome.weight:g}"
         )
         plot_plan(
-            grid,
-            outcome.nav.clearance,
+            outcome.nav,
             {label: outcome.result},
             args.plot,
             start_cell=outcome.start,

@@ -156,18 +156,15 @@ def _write_outputs(
     args: argparse.Namespace, nav: NavigationMap, result: SimResult, controller: str
 ) -> None:
     trace = result.trace
-    radius = nav.robot_radius_m
     if args.plot is not None or args.animate is not None:
         from clearnav.viz.animation import animate_run, plot_run
 
         title = f"{controller}: {result.outcome.value} in {result.time_s:.1f} s"
         if args.plot is not None:
-            plot_run(nav.grid, nav.clearance, trace, args.plot, robot_radius_m=radius,
-                     executed_clearance_m=result.clearance_m, title=title)  # fmt: skip
+            plot_run(nav, trace, args.plot, executed_clearance_m=result.clearance_m, title=title)
         if args.animate is not None:
-            animate_run(nav.grid, nav.clearance, trace, args.animate, robot_radius_m=radius,
-                        title=title)  # fmt: skip
+            animate_run(nav, trace, args.animate, title=title)
     if args.bag is not None:
         from clearnav.record import write_rosbag
 
-        write_rosbag(args.bag, nav.grid, trace, robot_radius_m=radius)
+        write_rosbag(args.bag, nav, trace)

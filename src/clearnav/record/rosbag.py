@@ -33,7 +33,9 @@ from numpy.typing import NDArray
 
 from clearnav import _validate
 from clearnav.errors import ParameterError
+from clearnav.grid.navmap import NavigationMap
 from clearnav.grid.occupancy import OccupancyGrid
+from clearnav.robot.params import RobotParams
 from clearnav.sim.trace import SimTrace
 
 try:
@@ -100,10 +102,10 @@ _NS_PER_S = 1_000_000_000
 
 def write_rosbag(
     out_dir: str | os.PathLike[str],
-    grid: OccupancyGrid,
+    world: NavigationMap | OccupancyGrid,
     trace: SimTrace,
     *,
-    robot_radius_m: float = 0.2,
+    robot_radius_m: float | None = None,
     wheel_separation_m: float = 0.16,
     wheel_radius_m: float = 0.033,
     frame_map: str = "map",
@@ -146,13 +148,15 @@ def write_rosbag(
     out_dir : path-like
         The bag folder to create; its parent must exist. It holds ``metadata.yaml``
         and ``<name>.mcap``.
-    grid : OccupancyGrid
-        The map, published with its resolution, size and origin (row y = 0 first).
+    world : NavigationMap or OccupancyGrid
+        The world of the run: its grid is published with its resolution, size and
+        origin (row y = 0 first), and its robot radius is recorded.
     trace : SimTrace
         The run; needs at least one step, finite states and commands, and times
         ``t_s`` >= 0 that strictly increase.
     robot_radius_m, wheel_separation_m, wheel_radius_m : float
-        Robot geometry (> 0), metres. The wheel values drive ``/joint_states``; all
+        Robot geometry (> 0), metres; the radius defaults to the navigation map's
+        robot (or the default robot's, for a plain grid). The wheel values drive ``/joint_states``; all
         three are also stored in the bag's ``custom_data`` (``clearnav.*`` keys).
     frame_map, frame_odom, frame_base : str
         TF frame names; non-empty and distinct.
@@ -174,8 +178,14 @@ def write_rosbag(
         is empty, non-finite or not increasing in time, or a parameter breaks its rule.
     """
     path = _check_out_dir(out_dir, overwrite=overwrite)
+    if isinstance(world, NavigationMap):
+        grid, radius = world.grid, world.robot_radius_m
+    else:
+        grid, radius = world, RobotParams().radius_m
     geometry = {
-        "robot_radius_m": _validate.positive("robot_radius_m", robot_radius_m),
+        "robot_radius_m": _validate.positive(
+            "robot_radius_m", radius if robot_radius_m is None else robot_radius_m
+        ),
         "wheel_separation_m": _validate.positive("wheel_separation_m", wheel_separation_m),
         "wheel_radius_m": _validate.positive("wheel_radius_m", wheel_radius_m),
     }

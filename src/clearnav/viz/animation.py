@@ -25,6 +25,7 @@ from clearnav import _validate
 from clearnav._progress import Progress
 from clearnav.errors import ClearnavError, ParameterError
 from clearnav.grid.clearance import ClearanceMap
+from clearnav.grid.navmap import NavigationMap
 from clearnav.grid.occupancy import OccupancyGrid
 from clearnav.sim.trace import SimTrace
 from clearnav.viz import figures as _figures
@@ -110,12 +111,11 @@ def _write_mp4(out: Path, images: list[NDArray[np.uint8]], ffmpeg: str) -> None:
 
 
 def animate_run(
-    grid: OccupancyGrid,
-    clearance: ClearanceMap,
+    world: NavigationMap,
     trace: SimTrace,
     out_path: str | os.PathLike[str],
     *,
-    robot_radius_m: float,
+    robot_radius_m: float | None = None,
     title: str = "",
     max_frames: int = MAX_FRAMES,
     max_pixels: int = 640,
@@ -123,15 +123,19 @@ def animate_run(
     """Write the run as an animated GIF (``.gif``) or an MP4 (``.mp4``).
 
     At most ``max_frames`` frames (steps skipped evenly) at 20 frames per second,
-    and at most ``max_pixels`` on the longer side, keep GIFs small.
+    and at most ``max_pixels`` on the longer side, keep GIFs small. The footprint
+    drawn is ``robot_radius_m``, by default the navigation map's robot.
     """
+    grid, clearance = world.grid, world.clearance
     out = Path(out_path)
     suffix = out.suffix.lower()
     if suffix not in (".gif", ".mp4"):
         raise ParameterError(f"animation must be a .gif or .mp4 file, got {str(out)!r}")
     if not out.parent.is_dir():
         raise ParameterError(f"animation folder {str(out.parent)!r} does not exist")
-    radius = _validate.positive("robot_radius_m", robot_radius_m)
+    radius = _validate.positive(
+        "robot_radius_m", world.robot_radius_m if robot_radius_m is None else robot_radius_m
+    )
     if len(trace) == 0:
         raise ParameterError("the trace is empty: nothing to animate")
     ffmpeg = None
@@ -211,24 +215,27 @@ def animate_run(
 
 
 def plot_run(
-    grid: OccupancyGrid,
-    clearance: ClearanceMap,
+    world: NavigationMap,
     trace: SimTrace,
     out_path: str | os.PathLike[str],
     *,
-    robot_radius_m: float,
+    robot_radius_m: float | None = None,
     executed_clearance_m: NDArray[np.float64] | None = None,
     title: str = "",
 ) -> Path:
     """A static figure: planned vs executed path on the map, speed and clearance over time.
 
     ``executed_clearance_m`` (N,) is the exact clearance of the robot centre at each
-    step; the footprint radius is drawn as the contact line.
+    step (``SimResult.clearance_m``); the footprint radius (by default the
+    navigation map's robot) is drawn as the contact line.
     """
+    grid, clearance = world.grid, world.clearance
     out = Path(out_path)
     if not out.parent.is_dir():
         raise ParameterError(f"plot folder {str(out.parent)!r} does not exist")
-    radius = _validate.positive("robot_radius_m", robot_radius_m)
+    radius = _validate.positive(
+        "robot_radius_m", world.robot_radius_m if robot_radius_m is None else robot_radius_m
+    )
     fig, _ = _figures.agg_figure((11.0, 5.6), 120)
     grid_spec = fig.add_gridspec(2, 2, width_ratios=(1.25, 1.0))
     ax_map = fig.add_subplot(grid_spec[:, 0])

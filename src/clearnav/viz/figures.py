@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from clearnav.errors import ClearnavError, ParameterError
-from clearnav.grid.clearance import ClearanceMap
+from clearnav.grid.navmap import NavigationMap
 from clearnav.grid.occupancy import OccupancyGrid
 from clearnav.planning.result import PlanResult
 
@@ -60,8 +60,7 @@ def known_view(grid: OccupancyGrid, margin_m: float = 0.5) -> tuple[float, float
 
 
 def plot_plan(
-    grid: OccupancyGrid,
-    clearance: ClearanceMap,
+    world: NavigationMap,
     paths: Mapping[str, PlanResult],
     out_path: str | os.PathLike[str],
     *,
@@ -74,8 +73,10 @@ def plot_plan(
 
     Obstacles are black, unknown cells grey, free cells coloured by clearance in
     metres; axes are metres in the map frame with y up (cell row 0 at the bottom).
-    Returns the path written. The output folder must exist.
+    Returns the path written. The output folder must exist. ``world`` is the
+    navigation map the paths were planned on (its clearance map is drawn).
     """
+    grid, clearance = world.grid, world.clearance
     out = Path(out_path)
     if not out.parent.is_dir():
         raise ParameterError(f"plot folder {str(out.parent)!r} does not exist")

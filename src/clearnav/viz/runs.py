@@ -9,8 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from clearnav.errors import ParameterError
-from clearnav.grid.clearance import ClearanceMap
-from clearnav.grid.occupancy import OccupancyGrid
+from clearnav.grid.navmap import NavigationMap
 from clearnav.sim.trace import SimTrace
 from clearnav.viz import figures as _figures
 from clearnav.viz.animation import _map_axes
@@ -19,8 +18,7 @@ __all__ = ["plot_runs"]
 
 
 def plot_runs(
-    grid: OccupancyGrid,
-    clearance: ClearanceMap,
+    world: NavigationMap,
     panels: Mapping[str, Mapping[str, SimTrace]],
     out_path: str | os.PathLike[str],
     *,
@@ -31,6 +29,7 @@ def plot_runs(
     The plan is the dashed white line, each controller's trail a colour, contacts
     red dots. Metres in the map frame, y up.
     """
+    grid, clearance = world.grid, world.clearance
     out = Path(out_path)
     if not out.parent.is_dir():
         raise ParameterError(f"plot folder {str(out.parent)!r} does not exist")
