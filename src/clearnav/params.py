@@ -171,7 +171,9 @@ class ParamSpec:
                 else:
                     raise ParameterError(f"{name} must be an integer, got {value!r}") from None
         else:
-            if isinstance(value, bool) or not isinstance(value, int | float):
+            if isinstance(value, bool):
+                raise ParameterError(f"{name} must be a number, got {value!r}")
+            if not isinstance(value, int | float):
                 try:
                     value = float(value)
                 except (TypeError, ValueError):

@@ -34,7 +34,7 @@ from numpy.typing import ArrayLike, NDArray
 from clearnav import _validate
 from clearnav.errors import ParameterError
 from clearnav.grid.clearance import ClearanceMap, Metric, clearance_map
-from clearnav.grid.navmap import NavigationMap
+from clearnav.grid.navmap import ClearanceParams, NavigationMap
 from clearnav.grid.occupancy import UNKNOWN_POLICIES, OccupancyGrid, UnknownPolicy
 from clearnav.planning import _kernels
 from clearnav.planning._prepare import (
@@ -56,7 +56,7 @@ from clearnav.planning.heuristics import (
     heuristic_code,
     is_admissible,
 )
-from clearnav.planning.params import PenaltyMode, PenaltyParams
+from clearnav.planning.params import PenaltyMode, PenaltyParams, SearchParams
 from clearnav.planning.result import PlanResult
 
 __all__ = [
@@ -135,7 +135,7 @@ def world_of(
             clearance_ms=nav.build_ms,
         )
     grid = as_grid(grid_in)
-    policy: UnknownPolicy = "obstacle" if unknown is None else unknown
+    policy: UnknownPolicy = ClearanceParams.unknown if unknown is None else unknown
     _validate.choice("unknown", policy, UNKNOWN_POLICIES)
     d_min = 0.0 if min_clearance is None else _validate.non_negative("min_clearance",
                                                                       min_clearance)  # fmt: skip
@@ -149,7 +149,7 @@ def world_of(
     elif needs_clearance or d_min > 0.0:
         t0 = time.perf_counter()
         border = policy == "obstacle" if border_is_obstacle is None else border_is_obstacle
-        clearance = clearance_map(grid, metric=metric or "euclidean", unknown=policy,
+        clearance = clearance_map(grid, metric=metric or ClearanceParams.metric, unknown=policy,
                                   border_is_obstacle=border)  # fmt: skip
         clearance_ms = (time.perf_counter() - t0) * 1e3
     return World(
@@ -347,8 +347,8 @@ def astar(
     start: tuple[int, int],
     goal: tuple[int, int],
     *,
-    connectivity: Connectivity = 8,
-    corner_cutting: bool = False,
+    connectivity: Connectivity = SearchParams.connectivity,
+    corner_cutting: bool = SearchParams.corner_cutting,
     heuristic: HeuristicName | None = None,
     unknown: UnknownPolicy | None = None,
     min_clearance: float | None = None,
@@ -384,8 +384,8 @@ def dijkstra(
     start: tuple[int, int],
     goal: tuple[int, int],
     *,
-    connectivity: Connectivity = 8,
-    corner_cutting: bool = False,
+    connectivity: Connectivity = SearchParams.connectivity,
+    corner_cutting: bool = SearchParams.corner_cutting,
     unknown: UnknownPolicy | None = None,
     min_clearance: float | None = None,
     max_expansions: int | None = None,
@@ -407,8 +407,8 @@ def greedy_best_first(
     start: tuple[int, int],
     goal: tuple[int, int],
     *,
-    connectivity: Connectivity = 8,
-    corner_cutting: bool = False,
+    connectivity: Connectivity = SearchParams.connectivity,
+    corner_cutting: bool = SearchParams.corner_cutting,
     heuristic: HeuristicName | None = None,
     unknown: UnknownPolicy | None = None,
     min_clearance: float | None = None,
@@ -434,8 +434,8 @@ def bfs(
     start: tuple[int, int],
     goal: tuple[int, int],
     *,
-    connectivity: Connectivity = 8,
-    corner_cutting: bool = False,
+    connectivity: Connectivity = SearchParams.connectivity,
+    corner_cutting: bool = SearchParams.corner_cutting,
     unknown: UnknownPolicy | None = None,
     min_clearance: float | None = None,
     max_expansions: int | None = None,
@@ -461,14 +461,14 @@ def clearance_astar(
     start: tuple[int, int],
     goal: tuple[int, int],
     *,
-    weight: float = 8.0,
+    weight: float = PenaltyParams.weight,
     min_clearance: float | None = None,
-    penalty: PenaltyMode = "path",
+    penalty: PenaltyMode = PenaltyParams.penalty,
     clearance: ClearanceMap | None = None,
     metric: Metric | None = None,
     border_is_obstacle: bool | None = None,
-    connectivity: Connectivity = 8,
-    corner_cutting: bool = False,
+    connectivity: Connectivity = SearchParams.connectivity,
+    corner_cutting: bool = SearchParams.corner_cutting,
     heuristic: HeuristicName | None = None,
     unknown: UnknownPolicy | None = None,
     max_expansions: int | None = None,
