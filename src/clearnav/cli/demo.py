@@ -48,8 +48,9 @@ def run(args: argparse.Namespace) -> int:
     res = grid.resolution_m
     print(
         f"Open World: {grid.width}x{grid.height} cells at {res:g} m/cell, "
-        f"start {start} -> goal {goal}, robot radius {robot.radius_m:g} m (kept clear of "
-        f"obstacle edges by every planner), exact Euclidean clearance, map edge as a wall"
+        f"start {start} -> goal {goal}, robot radius {robot.radius_m:g} m + safety margin "
+        f"{nav.params.safety_margin_m:g} m kept clear of obstacle edges by every planner, exact "
+        "Euclidean clearance, map edge as a wall"
     )
     header = f"{'planner':<30}{'length m':>10}{'min clr m':>11}{'mean clr m':>12}{'safe %':>8}"
     print(header + f"{'expansions':>12}{'search ms':>11}")
