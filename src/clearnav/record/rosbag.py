@@ -49,6 +49,7 @@ try:
     )
     from rosbags.rosbag2 import StoragePlugin, Writer
     from rosbags.typesys import Stores, get_typestore
+    from rosbags.typesys.store import Typestore
     from rosbags.typesys.stores import ros2_humble as ros
 except ImportError as exc:  # pragma: no cover - exercised only without the extra
     raise ImportError(
@@ -206,55 +207,10 @@ def write_rosbag(
     try:
         writer.open()
         opened = True
-        conns = {
-            topic: writer.add_connection(
-                topic,
-                msgtype,
-                typestore=typestore,
-                offered_qos_profiles=[_LATCHED if topic in _LATCHED_TOPICS else _STREAM],
-            )
-            for topic, msgtype in TOPICS.items()
-        }
-
-        def put(topic: str, stamp_ns: int, msg: object) -> None:
-            data = typestore.serialize_cdr(msg, TOPICS[topic])
-            writer.write(conns[topic], stamp_ns, data)
-
-        fmap, fodom, fbase = frames
-        put("/map", start, _map_msg(grid, _header(start, fmap)))
-        identity = _transform(0.0, 0.0, 0.0)
-        put(
-            "/tf_static",
-            start,
-            ros.tf2_msgs__msg__TFMessage(
-                [ros.geometry_msgs__msg__TransformStamped(_header(start, fmap), fodom, identity)]
-            ),
-        )
-        put("/vis_path", start, _path_msg(trace.path_world_m, _header(start, fmap)))
+        put = _Topics(writer, typestore)
+        _write_latched(put, grid, trace, frames, start)
         for k, stamp in enumerate(stamps_ns.tolist()):
-            x, y, yaw = float(trace.x_m[k]), float(trace.y_m[k]), float(trace.yaw_rad[k])
-            v, omega = float(trace.v_mps[k]), float(trace.omega_radps[k])
-            put("/odom", stamp, _odom_msg(_header(stamp, fodom), fbase, x, y, yaw, v, omega))
-            tf = ros.geometry_msgs__msg__TransformStamped(
-                _header(stamp, fodom), fbase, _transform(x, y, yaw)
-            )
-            put("/tf", stamp, ros.tf2_msgs__msg__TFMessage([tf]))
-            put(
-                "/cmd_vel",
-                stamp,
-                _twist(float(trace.cmd_v_mps[k]), float(trace.cmd_omega_radps[k])),
-            )
-            put(
-                "/joint_states",
-                stamp,
-                ros.sensor_msgs__msg__JointState(
-                    header=_header(stamp, ""),
-                    name=list(JOINT_NAMES),
-                    position=np.ascontiguousarray(wheel_angle_rad[k]),
-                    velocity=np.ascontiguousarray(wheel_speed_radps[k]),
-                    effort=np.empty(0, dtype=np.float64),
-                ),
-            )
+            _write_step(put, trace, k, stamp, frames, wheel_angle_rad[k], wheel_speed_radps[k])
         writer.close()
     except BaseException:
         writer.abort()
@@ -265,6 +221,71 @@ def write_rosbag(
 
 
 # -- validation ----------------------------------------------------------------
+
+
+class _Topics:
+    """Serialise a message and write it on its topic's connection."""
+
+    def __init__(self, writer: Writer, typestore: Typestore) -> None:
+        self._writer = writer
+        self._typestore = typestore
+        self._conns = {
+            topic: writer.add_connection(
+                topic,
+                msgtype,
+                typestore=typestore,
+                offered_qos_profiles=[_LATCHED if topic in _LATCHED_TOPICS else _STREAM],
+            )
+            for topic, msgtype in TOPICS.items()
+        }
+
+    def __call__(self, topic: str, stamp_ns: int, msg: object) -> None:
+        data = self._typestore.serialize_cdr(msg, TOPICS[topic])
+        self._writer.write(self._conns[topic], stamp_ns, data)
+
+
+def _write_latched(
+    put: _Topics, grid: OccupancyGrid, trace: SimTrace, frames: tuple[str, str, str], start: int
+) -> None:
+    """The messages published once at t = 0: the map, map → odom, the planned path."""
+    fmap, fodom, _ = frames
+    put("/map", start, _map_msg(grid, _header(start, fmap)))
+    identity = ros.geometry_msgs__msg__TransformStamped(
+        _header(start, fmap), fodom, _transform(0.0, 0.0, 0.0)
+    )
+    put("/tf_static", start, ros.tf2_msgs__msg__TFMessage([identity]))
+    put("/vis_path", start, _path_msg(trace.path_world_m, _header(start, fmap)))
+
+
+def _write_step(
+    put: _Topics,
+    trace: SimTrace,
+    k: int,
+    stamp: int,
+    frames: tuple[str, str, str],
+    wheel_angle_rad: NDArray[np.float64],
+    wheel_speed_radps: NDArray[np.float64],
+) -> None:
+    """Step ``k``: odometry, its TF, the command and the wheel joints."""
+    _, fodom, fbase = frames
+    x, y, yaw = float(trace.x_m[k]), float(trace.y_m[k]), float(trace.yaw_rad[k])
+    v, omega = float(trace.v_mps[k]), float(trace.omega_radps[k])
+    put("/odom", stamp, _odom_msg(_header(stamp, fodom), fbase, x, y, yaw, v, omega))
+    tf = ros.geometry_msgs__msg__TransformStamped(_header(stamp, fodom), fbase,
+                                                  _transform(x, y, yaw))  # fmt: skip
+    put("/tf", stamp, ros.tf2_msgs__msg__TFMessage([tf]))
+    put("/cmd_vel", stamp, _twist(float(trace.cmd_v_mps[k]), float(trace.cmd_omega_radps[k])))
+    put(
+        "/joint_states",
+        stamp,
+        ros.sensor_msgs__msg__JointState(
+            header=_header(stamp, ""),
+            name=list(JOINT_NAMES),
+            position=np.ascontiguousarray(wheel_angle_rad),
+            velocity=np.ascontiguousarray(wheel_speed_radps),
+            effort=np.empty(0, dtype=np.float64),
+        ),
+    )
 
 
 def _check_out_dir(out_dir: str | os.PathLike[str], *, overwrite: bool) -> Path:
