@@ -249,3 +249,14 @@ def test_demo_output_folder_error(tmp_path: Path, capsys: pytest.CaptureFixture[
     blocker = tmp_path / "file"
     blocker.write_text("x")
     assert "cannot create output folder" in run_error(capsys, "demo", "--out", str(blocker / "sub"))
+
+
+def test_compat_seed_plans_with_the_papers_default_d_min_0(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    argv = ["plan", "scenario:open-world", "--start", "5", "5", "--goal", "95", "95",
+            "--compat", "seed"]  # fmt: skip
+    _, data = run_json(capsys, *argv)
+    assert data["d_min"] == 0.0 and data["floor_to"] == "centres" and data["border"] == "open"
+    _, data = run_json(capsys, *argv, "--robot-radius", "0.4")
+    assert data["d_min"] == pytest.approx(2.0)  # the paper's radius / resolution

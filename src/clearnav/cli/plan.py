@@ -96,6 +96,7 @@ class PlanOutcome:
 
     @property
     def grid(self) -> OccupancyGrid:
+        """The map planned on."""
         return self.nav.grid
 
     @property
@@ -144,8 +145,11 @@ def plan_config(args: argparse.Namespace) -> PlanConfig:
                 "--compat seed fixes the paper's semantics; it cannot be combined with "
                 f"{', '.join(bad)}"
             )
+        # The paper's planner: d_min 0 (its class default, as its benchmark ran) unless a
+        # floor is asked for; a robot radius becomes the paper's radius / resolution.
+        floor = {} if given & {"d_min", "robot_radius"} else {"d_min": 0.0}
         clearance = resolve(args, ClearanceParams, clearance="manhattan", unknown="free",
-                            border="open")  # fmt: skip
+                            border="open", **floor)  # fmt: skip
         penalty = resolve(args, PenaltyParams, penalty="priority")
     else:
         clearance = resolve(args, ClearanceParams)

@@ -16,7 +16,7 @@ from types import MappingProxyType
 from clearnav.errors import ParameterError
 from clearnav.grid.clearance import ClearanceMap, Metric
 from clearnav.grid.navmap import NavigationMap
-from clearnav.grid.occupancy import UnknownPolicy
+from clearnav.grid.occupancy import OccupancyGrid, UnknownPolicy
 from clearnav.planning.heuristics import Connectivity, HeuristicName
 from clearnav.planning.params import PenaltyMode, PenaltyParams, PlannerName, SearchParams
 from clearnav.planning.result import PlanResult
@@ -221,7 +221,7 @@ class GridPlanner:
         )
 
     @property
-    def grid(self) -> object:
+    def grid(self) -> OccupancyGrid:
         """The occupancy grid planned on."""
         return self._prepared.world.grid
 
