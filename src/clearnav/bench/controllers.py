@@ -15,10 +15,11 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from typing import cast
 
 from clearnav import _validate
+from clearnav._records import record
 from clearnav.control import CONTROLLERS, make_controller
 from clearnav.errors import CellBlockedError, ParameterError, RequestError
 from clearnav.grid.navmap import ClearanceParams, NavigationMap, navigation_map
@@ -66,9 +67,8 @@ class ControllerRow:
     robot_radius_m: float
 
     def as_dict(self) -> dict[str, object]:
-        out = asdict(self)
-        out["lambda"] = out.pop("weight")
-        return out
+        """The JSON record: the attributes, ``weight`` last and named ``lambda``."""
+        return record(self, drop=("weight",), extra={"lambda": self.weight})
 
 
 def controller_table(

@@ -23,6 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from clearnav import _validate
+from clearnav._records import record
 from clearnav.errors import MapFormatError
 from clearnav.grid.occupancy import OccupancyGrid
 from clearnav.maps.movingai import ScenarioEntry, find_map_for_scen, read_movingai_map, read_scen
@@ -92,16 +93,9 @@ class MovingAIRow:
 
     def as_dict(self) -> dict[str, object]:
         """The JSON record: ``id, start, goal, optimal, length, ok, time_ms, expansions``."""
-        return {
-            "id": self.id,
-            "start": list(self.start),
-            "goal": list(self.goal),
-            "optimal": self.optimal,
-            "length": self.length,
-            "ok": self.ok,
-            "time_ms": self.time_ms,
-            "expansions": self.expansions,
-        }
+        return record(
+            self, drop=("scen", "index", "tolerance"), extra={"id": self.id}, order=("id",)
+        )
 
 
 @dataclass(frozen=True)
@@ -144,17 +138,7 @@ class MovingAIMapSummary:
 
     def as_dict(self) -> dict[str, object]:
         """The JSON record, keys as the attribute names."""
-        return {
-            "map": self.map,
-            "scen": self.scen,
-            "rows": self.rows,
-            "solved": self.solved,
-            "matched": self.matched,
-            "worst_error": self.worst_error,
-            "median_time_ms": self.median_time_ms,
-            "p95_time_ms": self.p95_time_ms,
-            "expansions_per_s": self.expansions_per_s,
-        }
+        return record(self)
 
 
 @dataclass(frozen=True)
@@ -176,10 +160,7 @@ class MovingAIReport:
 
     def as_dict(self) -> dict[str, object]:
         """``{"rows": [...], "maps": [...]}``, the JSON output of ``clearnav bench movingai``."""
-        return {
-            "rows": [r.as_dict() for r in self.rows],
-            "maps": [m.as_dict() for m in self.maps],
-        }
+        return record(self)
 
 
 @dataclass(frozen=True, eq=False)

@@ -20,10 +20,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from clearnav import _validate
+from clearnav._records import record
 from clearnav.bench.pairs import PlanningPair, passable_known_free, sample_pairs
 from clearnav.errors import NoFreePairError, ParameterError
 from clearnav.grid.navmap import ClearanceParams, NavigationMap
 from clearnav.grid.occupancy import OccupancyGrid
+from clearnav.params import to_mapping
 from clearnav.planning import (
     PENALTY_MODES,
     PLANNERS,
@@ -51,6 +53,11 @@ ProgressCallback = Callable[[int, int], None]
 
 CLEARANCE_PLANNER = "clearance-astar"
 REFERENCE_PLANNER = "astar"
+
+# The JSON key order of a pair's record, and the keys of the report's "map" object in theirs.
+_PAIR_KEYS = ("pair", "planner", "lambda", "status", "start", "goal", "distance_m")
+_MAP_KEYS = ("name", "width", "height", "resolution_m", "free_cells", "passable_cells",
+             "d_min_cells", "safe_clearance_m", "clearance_ms")  # fmt: skip
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -135,16 +142,8 @@ class RosmapBenchConfig:
         return tuple(out)
 
     def as_dict(self) -> dict[str, object]:
-        return {
-            "pairs": self.pairs,
-            "seed": self.seed,
-            "min_distance_m": self.min_distance_m,
-            "robot_radius_m": self.robot_radius_m,
-            "safe_margin_m": self.safe_margin_m,
-            "planners": list(self.planners),
-            "lambdas": list(self.lambdas),
-            "penalty": self.penalty,
-        }
+        """The JSON record: the attributes, then the clearance model's flat public names."""
+        return record(self, drop=("clearance",), extra=to_mapping(self.clearance))
 
 
 @dataclass(frozen=True)
@@ -194,23 +193,11 @@ class PairResult:
         return self.status == "found"
 
     def as_dict(self) -> dict[str, object]:
-        """The JSON record (``lambda`` is null for planners without one)."""
-        return {
-            "pair": self.pair.index,
-            "planner": self.planner,
-            "lambda": self.lambda_,
-            "status": self.status,
-            "start": list(self.pair.start),
-            "goal": list(self.pair.goal),
-            "distance_m": self.pair.distance_m,
-            "length_m": self.length_m,
-            "min_clearance_m": self.min_clearance_m,
-            "mean_clearance_m": self.mean_clearance_m,
-            "safe_pct": self.safe_pct,
-            "cost": self.cost,
-            "time_ms": self.time_ms,
-            "expansions": self.expansions,
-        }
+        """The JSON record, the pair's fields flattened in (``lambda`` null when unused)."""
+        pair = record(self.pair, rename={"index": "pair"})
+        return record(
+            self, drop=("pair",), rename={"lambda_": "lambda"}, extra=pair, order=_PAIR_KEYS
+        )
 
 
 @dataclass(frozen=True)
@@ -253,19 +240,8 @@ class PlannerSummary:
         return self.planner if self.lambda_ is None else f"{self.planner} λ={self.lambda_:g}"
 
     def as_dict(self) -> dict[str, object]:
-        return {
-            "planner": self.planner,
-            "lambda": self.lambda_,
-            "pairs": self.pairs,
-            "solved": self.solved,
-            "success_rate": self.success_rate,
-            "mean_length_m": self.mean_length_m,
-            "mean_min_clearance_m": self.mean_min_clearance_m,
-            "mean_clearance_m": self.mean_clearance_m,
-            "median_time_ms": self.median_time_ms,
-            "mean_safe_pct": self.mean_safe_pct,
-            "mean_expansions": self.mean_expansions,
-        }
+        """The JSON record, ``lambda_`` named ``lambda``."""
+        return record(self, rename={"lambda_": "lambda"})
 
 
 @dataclass(frozen=True)
@@ -303,22 +279,10 @@ class ComparisonToAstar:
     length_cost_pct: float
 
     def as_dict(self) -> dict[str, object]:
-        return {
-            "planner": CLEARANCE_PLANNER,
-            "lambda": self.lambda_,
-            "versus": REFERENCE_PLANNER,
-            "common_pairs": self.common_pairs,
-            "astar_mean_clearance_m": self.astar_mean_clearance_m,
-            "mean_clearance_m": self.mean_clearance_m,
-            "clearance_gain_m": self.clearance_gain_m,
-            "clearance_gain_pct": self.clearance_gain_pct,
-            "astar_mean_min_clearance_m": self.astar_mean_min_clearance_m,
-            "mean_min_clearance_m": self.mean_min_clearance_m,
-            "astar_mean_length_m": self.astar_mean_length_m,
-            "mean_length_m": self.mean_length_m,
-            "length_cost_m": self.length_cost_m,
-            "length_cost_pct": self.length_cost_pct,
-        }
+        """The JSON record: which planner against which, then the attributes."""
+        names = {"planner": CLEARANCE_PLANNER, "versus": REFERENCE_PLANNER}
+        order = ("planner", "lambda", "versus")
+        return record(self, rename={"lambda_": "lambda"}, extra=names, order=order)
 
 
 @dataclass(frozen=True, eq=False)
@@ -366,24 +330,14 @@ class RosmapReport:
     comparisons: tuple[ComparisonToAstar, ...] = field(default=())
 
     def as_dict(self) -> dict[str, object]:
-        """The JSON output: ``map``, ``config``, ``pairs``, ``summary``, ``comparison``."""
-        return {
-            "map": {
-                "name": self.map_name,
-                "width": self.width,
-                "height": self.height,
-                "resolution_m": self.resolution_m,
-                "free_cells": self.free_cells,
-                "passable_cells": self.passable_cells,
-                "d_min_cells": self.d_min_cells,
-                "safe_clearance_m": self.safe_clearance_m,
-                "clearance_ms": self.clearance_ms,
-            },
-            "config": self.config.as_dict(),
-            "pairs": [r.as_dict() for r in self.results],
-            "summary": [s.as_dict() for s in self.summary],
-            "comparison": [c.as_dict() for c in self.comparisons],
-        }
+        """The JSON output: ``map``, ``config``, ``pairs``, ``summary``, ``comparison``.
+
+        The map's figures are grouped under ``map``; ``pairs`` holds the results
+        (each carries its pair), ``comparison`` the comparisons.
+        """
+        rename = {"map_name": "name", "results": "pairs", "comparisons": "comparison"}
+        out = record(self, drop=("pairs",), rename=rename)
+        return {"map": {key: out.pop(key) for key in _MAP_KEYS}, **out}
 
 
 # -- the run --------------------------------------------------------------------------
@@ -545,8 +499,8 @@ def _report(
     """Summaries per run and the comparison of each λ with A*."""
     runs = cfg.runs()
     by_run: dict[tuple[str, float | None], list[PairResult]] = {run: [] for run in runs}
-    for record in results:
-        by_run[(record.planner, record.lambda_)].append(record)
+    for result in results:
+        by_run[(result.planner, result.lambda_)].append(result)
     summary = tuple(_summarise(name, lam, by_run[(name, lam)]) for name, lam in runs)
     comparisons: tuple[ComparisonToAstar, ...] = ()
     if REFERENCE_PLANNER in cfg.planners and CLEARANCE_PLANNER in cfg.planners:

@@ -17,6 +17,7 @@ from functools import partial
 from typing import Literal
 
 from clearnav import _validate
+from clearnav._records import record
 from clearnav.bench.timing import time_repeated
 from clearnav.errors import ParameterError
 from clearnav.grid.clearance import ClearanceMap
@@ -114,25 +115,7 @@ class BenchRow:
 
     def as_dict(self) -> dict[str, object]:
         """The JSON record; key names are a contract (``lambda``, ``safe_pct``...)."""
-        return {
-            "scenario": self.scenario,
-            "planner": self.planner,
-            "lambda": self.weight,
-            "penalty": self.penalty,
-            "status": self.status,
-            "length": self.length,
-            "length_m": self.length_m,
-            "cost": self.cost,
-            "min_clearance": self.min_clearance,
-            "mean_clearance": self.mean_clearance,
-            "min_clearance_m": self.min_clearance_m,
-            "mean_clearance_m": self.mean_clearance_m,
-            "safe_pct": self.safe_pct,
-            "time_ms": self.time_ms,
-            "d_length": self.d_length,
-            "d_min_clearance": self.d_min_clearance,
-            "expansions": self.expansions,
-        }
+        return record(self, rename={"weight": "lambda"})
 
 
 @dataclass(frozen=True)

@@ -9,6 +9,7 @@ from dataclasses import dataclass
 from typing import TypeVar
 
 from clearnav import _validate
+from clearnav._records import record
 
 __all__ = ["Timing", "time_repeated"]
 
@@ -25,14 +26,9 @@ class Timing:
     repeats: int
     warmup: int
 
-    def as_dict(self) -> dict[str, float | int]:
-        return {
-            "median_ms": self.median_ms,
-            "min_ms": self.min_ms,
-            "max_ms": self.max_ms,
-            "repeats": self.repeats,
-            "warmup": self.warmup,
-        }
+    def as_dict(self) -> dict[str, object]:
+        """The JSON record, keys as the attribute names."""
+        return record(self)
 
 
 def time_repeated(fn: Callable[[], T], *, repeats: int = 21, warmup: int = 2) -> tuple[T, Timing]:
