@@ -155,7 +155,7 @@ def test_bad_sim_params_name_the_field(field: str, value: object) -> None:
 
 
 @pytest.mark.parametrize(
-    ("field", "value"), [("radius_m", -0.2), ("radius_m", math.nan), ("limits", 3.0)]
+    ("field", "value"), [("robot_radius_m", -0.2), ("robot_radius_m", math.nan), ("limits", 3.0)]
 )
 def test_bad_robot_params_name_the_field(field: str, value: object) -> None:
     with pytest.raises(ParameterError, match=field):
@@ -166,7 +166,7 @@ def test_the_robot_must_be_the_navigation_maps() -> None:
     nav = navigation_map(walled(), robot_radius_m=0.2)
     start = RobotState(x_m=1.0, y_m=2.0, yaw_rad=0.0)
     with pytest.raises(ParameterError, match=r"built for a robot of radius 0\.2 m"):
-        simulate(nav, FAR_GOAL, Scripted(0.0, 0.0), start, robot=RobotParams(radius_m=0.3))
+        simulate(nav, FAR_GOAL, Scripted(0.0, 0.0), start, robot=RobotParams(robot_radius_m=0.3))
     with pytest.raises(ParameterError, match="radius > 0"):
         simulate(navigation_map(walled()), FAR_GOAL, Scripted(0.0, 0.0), start)
 

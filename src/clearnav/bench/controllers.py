@@ -112,7 +112,7 @@ def controller_table(
     rows: list[ControllerRow] = []
     for name in names:
         s = get_scenario(name)
-        radius = robot_radius_m or s.robot_radius_m or RobotParams().radius_m
+        radius = robot_radius_m or s.robot_radius_m or RobotParams().robot_radius_m
         nav = navigation_map(s.grid, clearance, robot_radius_m=radius)
         for planner in chosen_planners:
             rows += _planner_rows(nav, name, planner, penalty, chosen, params, traces)

@@ -94,7 +94,7 @@ class RosmapBenchConfig:
     pairs: int = 100
     seed: int = 33
     min_distance_m: float = 3.0
-    robot_radius_m: float = RobotParams().radius_m
+    robot_radius_m: float = RobotParams().robot_radius_m
     safe_margin_m: float = 0.1
     planners: tuple[str, ...] = (REFERENCE_PLANNER, CLEARANCE_PLANNER)
     lambdas: tuple[float, ...] = (PenaltyParams().weight,)

@@ -85,7 +85,7 @@ def run(args: argparse.Namespace) -> int:
     folder = plot_dir(args.plot)
     traces: dict[tuple[str, str, str], SimTrace] = {}
     weight = resolve(args, PenaltyParams).weight
-    radius = resolve(args, RobotParams).radius_m if "robot_radius" in explicit(args) else None
+    radius = resolve(args, RobotParams).robot_radius_m if "robot_radius" in explicit(args) else None
     rows = controller_table(
         args.scenarios,
         planners=args.planners,

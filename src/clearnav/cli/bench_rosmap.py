@@ -128,7 +128,7 @@ def config_from_args(args: argparse.Namespace) -> RosmapBenchConfig:
             pairs=args.pairs,
             seed=args.seed,
             min_distance_m=args.min_distance_m,
-            robot_radius_m=resolve(args, RobotParams).radius_m,
+            robot_radius_m=resolve(args, RobotParams).robot_radius_m,
             safe_margin_m=args.safe_margin_m,
             planners=planners,
             lambdas=lambdas,

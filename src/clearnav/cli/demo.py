@@ -42,13 +42,13 @@ def run(args: argparse.Namespace) -> int:
     # The default world: unknown space and the map edge are obstacles, and every
     # planner keeps the default robot's disc clear of them.
     robot = RobotParams()
-    nav = navigation_map(grid, robot_radius_m=robot.radius_m)
+    nav = navigation_map(grid, robot_radius_m=robot.robot_radius_m)
     cmap = nav.clearance
     start, goal = scenario.start_cell, scenario.goal_cell
     res = grid.resolution_m
     print(
         f"Open World: {grid.width}x{grid.height} cells at {res:g} m/cell, "
-        f"start {start} -> goal {goal}, robot radius {robot.radius_m:g} m + safety margin "
+        f"start {start} -> goal {goal}, robot radius {robot.robot_radius_m:g} m + safety margin "
         f"{nav.params.safety_margin_m:g} m kept clear of obstacle edges by every planner, exact "
         "Euclidean clearance, map edge as a wall"
     )

@@ -162,10 +162,10 @@ def build_navmap(grid: OccupancyGrid, config: PlanConfig) -> NavigationMap:
     clearance = config.clearance
     if config.search.compat == "seed" and clearance.d_min is None:
         # The paper's d_min = radius / resolution, on its centre-to-centre Manhattan map.
-        d_min = config.robot.radius_m / grid.resolution_m
+        d_min = config.robot.robot_radius_m / grid.resolution_m
         clearance = ClearanceParams(metric=clearance.metric, unknown=clearance.unknown,
                                     border=clearance.border, d_min=d_min)  # fmt: skip
-    return navigation_map(grid, clearance, robot_radius_m=config.robot.radius_m)
+    return navigation_map(grid, clearance, robot_radius_m=config.robot.robot_radius_m)
 
 
 def plan_from_args(args: argparse.Namespace, grid: OccupancyGrid) -> PlanOutcome:

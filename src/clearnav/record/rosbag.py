@@ -182,7 +182,7 @@ def write_rosbag(
     if isinstance(world, NavigationMap):
         grid, radius = world.grid, world.robot_radius_m
     else:
-        grid, radius = world, RobotParams().radius_m
+        grid, radius = world, RobotParams().robot_radius_m
     geometry = {
         "robot_radius_m": _validate.positive(
             "robot_radius_m", radius if robot_radius_m is None else robot_radius_m

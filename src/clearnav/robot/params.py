@@ -31,12 +31,12 @@ class DiffDriveLimits:
 class RobotParams:
     """A circular differential-drive robot.
 
-    ``radius_m`` sizes the footprint the simulator checks, the controllers' collision
+    ``robot_radius_m`` sizes the footprint the simulator checks, the controllers' collision
     checks and the planners' clearance floor (through the navigation map): one
     radius for the whole stack. The default is the paper's robot (0.20 m).
     """
 
-    radius_m: float = param(
+    robot_radius_m: float = param(
         0.2,
         public="robot_radius",
         unit="m",

@@ -203,25 +203,25 @@ def _robot_world(
 ) -> tuple[NavigationMap, RobotParams]:
     """The navigation map and the robot, checked to describe the same robot."""
     if isinstance(world, NavigationMap):
-        r = RobotParams(radius_m=world.robot_radius_m) if robot is None else robot
-        if r.radius_m != world.robot_radius_m:
+        r = RobotParams(robot_radius_m=world.robot_radius_m) if robot is None else robot
+        if r.robot_radius_m != world.robot_radius_m:
             raise ParameterError(
                 f"the navigation map was built for a robot of radius {world.robot_radius_m:g} m "
-                f"but the robot's radius is {r.radius_m:g} m; build it with robot_radius_m="
-                f"{r.radius_m:g}"
+                f"but the robot's radius is {r.robot_radius_m:g} m; build it with robot_radius_m="
+                f"{r.robot_radius_m:g}"
             )
         nav = world
     elif isinstance(world, OccupancyGrid):
         r = RobotParams() if robot is None else robot
-        nav = navigation_map(world, robot_radius_m=r.radius_m)
+        nav = navigation_map(world, robot_radius_m=r.robot_radius_m)
     else:
         raise ParameterError(
             f"world must be a NavigationMap or an OccupancyGrid, got {type(world).__name__}"
         )
     if not isinstance(r, RobotParams):
         raise ParameterError(f"robot must be a RobotParams, got {r!r}")
-    if r.radius_m <= 0.0:
-        raise ParameterError(f"the simulated robot needs a radius > 0 m, got {r.radius_m!r}")
+    if r.robot_radius_m <= 0.0:
+        raise ParameterError(f"the simulated robot needs a radius > 0 m, got {r.robot_radius_m!r}")
     return nav, r
 
 
@@ -334,11 +334,11 @@ def simulate(
         raise ParameterError(f"params must be a SimParams, got {p!r}")
     nav, r = _robot_world(world, robot)
     path = as_path(path_world_m)
-    exact = ExactFootprint(nav, r.radius_m)
+    exact = ExactFootprint(nav, r.robot_radius_m)
     footprint: Footprint = (
-        exact if p.footprint == "exact" else SampledFootprint(nav, r.radius_m, p.rim_points)
+        exact if p.footprint == "exact" else SampledFootprint(nav, r.robot_radius_m, p.rim_points)
     )
-    _check_start(nav.grid, start, r.radius_m, exact)
+    _check_start(nav.grid, start, r.robot_radius_m, exact)
     dt = p.dt_s
     limits = (
         math.floor(p.max_time_s / dt + 1e-9) + 1,
@@ -366,7 +366,7 @@ def simulate(
         contact_run = contact_run + 1 if hit else 0
         k += 1
         rec.pose(state, exact.clearance_m(state.x_m, state.y_m), hit)
-    return _result(outcome, rec, path, dt, r.radius_m)
+    return _result(outcome, rec, path, dt, r.robot_radius_m)
 
 
 def _result(
