@@ -90,6 +90,33 @@ def test_bad_files_are_refused_naming_the_key(
     assert code == 2 and fragment in err and "Traceback" not in err
 
 
+def test_bench_commands_read_the_file_too(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    f = tmp_path / "b.yaml"
+    f.write_text("safety_margin: 0\nborder: open\n")
+    argv = ["bench", "scenarios", "--scenarios", "shortcut", "--lambdas", "8", "--penalties",
+            "path", "--repeats", "1", "--json"]  # fmt: skip
+    by_file = [{k: v for k, v in r.items() if "time" not in k}
+               for r in json_of_list(capsys, [*argv, "--params", str(f)])]  # fmt: skip
+    by_flags = [{k: v for k, v in r.items() if "time" not in k}
+                for r in json_of_list(capsys, [*argv, "--safety-margin", "0", "--border", "open"])]  # fmt: skip
+    default = json_of_list(capsys, argv)
+    assert by_file == by_flags
+    astar_rows = [r for r in by_file if r["planner"] == "astar"]
+    # Without the margin A* squeezes closer to the slot's walls than with it.
+    assert astar_rows[0]["min_clearance_m"] < default[0]["min_clearance_m"]
+    f.write_text("compat: seed\n")
+    seed = json_of_list(capsys, ["bench", "paper", "--repeats", "1", "--json", "--params", str(f)])
+    assert len(seed) == 16 and seed[-1]["penalty"] == "priority"
+
+
+def json_of_list(capsys: pytest.CaptureFixture[str], argv: list[str]) -> list[dict]:
+    assert main(argv) == 0
+    out: list[dict] = json.loads(capsys.readouterr().out)
+    return out
+
+
 def test_a_missing_file_is_refused(capsys: pytest.CaptureFixture[str]) -> None:
     assert main([*PLAN, "--params", "/no/such/params.yaml"]) == 2
     assert "cannot read" in capsys.readouterr().err
@@ -109,6 +136,9 @@ COMMANDS = {
                     ControllerChoice),
     ("bench", "controllers"): (ClearanceParams, SimParams),
     ("bench", "rosmap"): (ClearanceParams,),
+    ("bench", "scenarios"): (ClearanceParams,),
+    ("bench", "paper"): (SearchParams,),
+    ("bench", "movingai"): (SearchParams,),
 }  # fmt: skip
 
 

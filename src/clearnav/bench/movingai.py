@@ -27,7 +27,7 @@ from clearnav._records import record
 from clearnav.errors import MapFormatError
 from clearnav.grid.occupancy import OccupancyGrid
 from clearnav.maps.movingai import ScenarioEntry, find_map_for_scen, read_movingai_map, read_scen
-from clearnav.planning import GridPlanner, warm_up
+from clearnav.planning import GridPlanner, HeuristicName, warm_up
 
 __all__ = [
     "MovingAIMapSummary",
@@ -260,6 +260,7 @@ def run_movingai(
     paths: Iterable[str | os.PathLike[str]],
     *,
     limit: int | None = None,
+    heuristic: HeuristicName | None = None,
     progress: ProgressCallback | None = None,
 ) -> MovingAIReport:
     """Solve the rows of MovingAI ``.scen`` files with A* and compare with the optimal lengths.
@@ -271,6 +272,9 @@ def run_movingai(
         map is the ``.map`` named in its rows, next to it.
     limit : int, optional
         Run only the first ``limit`` rows of each file.
+    heuristic : str, optional
+        A*'s heuristic (default octile, exact on an empty 8-connected grid); an
+        inadmissible one is refused.
     progress : callable, optional
         ``progress(done, total)`` after every row.
 
@@ -308,7 +312,7 @@ def run_movingai(
     for suite in suites:
         rows = []
         # One planner per map: padding and masks are built once, each row times its query.
-        planner = GridPlanner(suite.grid, "astar")
+        planner = GridPlanner(suite.grid, "astar", heuristic=heuristic)
         for entry in suite.entries:
             result = planner.plan(entry.start, entry.goal)
             length = result.length_cells if result.found else math.inf

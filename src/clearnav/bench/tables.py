@@ -290,13 +290,16 @@ def scenario_table(
     weights: Sequence[float] = (2.0, 8.0),
     penalties: Sequence[PenaltyMode] = PENALTY_MODES,
     repeats: int = 5,
+    clearance: ClearanceParams | None = None,
 ) -> BenchTable:
     """The paper's four and the clearance scenarios, with clearnav's planners.
 
-    Rows per scenario: A* (with the scenario's d_min, so every planner plays by
-    the same rule), then Clearance A* for each penalty mode and λ. The clearance
-    scenarios take d_min from their robot radius (0.2 m) and count a path cell
-    safe at ≥ radius + 0.1 m; the paper's use d_min 0 and its 3-cell Safe%.
+    Rows per scenario: A*, then Clearance A* for each penalty mode and λ, all on
+    one navigation map of the ``clearance`` model (default :class:`ClearanceParams`),
+    so every planner keeps the same floor. The clearance scenarios plan for their
+    robot (0.2 m radius, plus the model's safety margin, to obstacle edges) and count
+    a path cell safe at ≥ radius + 0.1 m; the paper's plan a point robot with its
+    3-cell Safe%.
     """
     n = _validate.count("repeats", repeats)
     chosen = _check_names(names) if names is not None else PAPER_SCENARIOS + CLEARANCE_SCENARIOS
@@ -310,7 +313,7 @@ def scenario_table(
     for name in chosen:
         s = get_scenario(name)
         g, start, goal = s.grid, s.start_cell, s.goal_cell
-        nav = navigation_map(g, robot_radius_m=s.robot_radius_m or 0.0)
+        nav = navigation_map(g, clearance, robot_radius_m=s.robot_radius_m or 0.0)
         cmap = nav.clearance
         if s.robot_radius_m is None:
             safe = PAPER_SAFE_CELLS

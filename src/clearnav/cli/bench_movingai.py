@@ -16,10 +16,18 @@ from typing import Any
 from clearnav._progress import Progress
 from clearnav.bench.movingai import MovingAIReport, run_movingai
 from clearnav.cli._common import EXIT_NO_PATH, EXIT_OK, UsageError, plot_dir, print_json
+from clearnav.cli._flags import add_params_file, add_schema_flags, mark_parser, resolve
+from clearnav.params import specs
+from clearnav.planning.params import SearchParams
 
 EXIT_MISMATCH = EXIT_NO_PATH  # exit 1: the run worked, some row disagrees
 
 PLOT_NAME = "movingai_summary.png"
+
+
+# MovingAI lengths assume 8-connected moves without corner cutting: only the heuristic
+# of A* may change.
+_ALL_BUT_HEURISTIC = tuple(s.public for s in specs(SearchParams) if s.public != "heuristic")
 
 
 def register(sub: Any) -> None:
@@ -38,6 +46,8 @@ def register(sub: Any) -> None:
         "named in the rows, next to the .scen",
     )
     p.add_argument("--limit", type=int, default=None, metavar="N", help="first N rows per file")
+    add_schema_flags(p, (SearchParams,), skip=_ALL_BUT_HEURISTIC)
+    add_params_file(p)
     p.add_argument("--json", action="store_true", help='print {"rows": [...], "maps": [...]}')
     p.add_argument(
         "--plot",
@@ -46,6 +56,7 @@ def register(sub: Any) -> None:
         metavar="DIR",
         help=f"write {PLOT_NAME} (time and expansion rate per map) into DIR",
     )
+    mark_parser(p)
     p.set_defaults(run=run)
 
 
@@ -90,7 +101,8 @@ def run(args: argparse.Namespace) -> int:
     progress = Progress("movingai rows")
     t0 = time.perf_counter()
     try:
-        report = run_movingai(args.paths, limit=args.limit, progress=progress)
+        report = run_movingai(args.paths, limit=args.limit,
+                              heuristic=resolve(args, SearchParams).heuristic, progress=progress)  # fmt: skip
     finally:
         progress.close()
     wall_s = time.perf_counter() - t0

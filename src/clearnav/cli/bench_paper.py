@@ -16,6 +16,10 @@ from typing import Any
 
 from clearnav.bench.tables import BenchRow, BenchTable, paper_table, scenario_table
 from clearnav.cli._common import EXIT_OK, json_safe, plot_dir, print_json
+from clearnav.cli._flags import add_params_file, add_schema_flags, mark_parser, resolve
+from clearnav.grid.navmap import ClearanceParams
+from clearnav.params import specs
+from clearnav.planning.params import SearchParams
 
 CSV_FIELDS = (
     "scenario",
@@ -38,6 +42,10 @@ CSV_FIELDS = (
 )
 
 
+# bench paper takes --compat alone of the search knobs: the paper's table fixes the rest.
+_ALL_BUT_COMPAT = tuple(spec.public for spec in specs(SearchParams) if spec.public != "compat")
+
+
 def register(sub: Any) -> None:
     p = sub.add_parser(
         "paper",
@@ -45,9 +53,11 @@ def register(sub: Any) -> None:
         description="The paper's four scenarios, A* and Clearance A*: with --compat seed the "
         "paper's semantics and its exact table; without, clearnav's defaults plus λ=8.",
     )
-    p.add_argument("--compat", choices=("seed",), default=None)
+    add_schema_flags(p, (SearchParams,), skip=_ALL_BUT_COMPAT)
     p.add_argument("--lambdas", type=_floats, default=None, metavar="L,L,...")
+    add_params_file(p)
     _add_output_flags(p, repeats=21)
+    mark_parser(p)
     p.set_defaults(run=run_paper)
 
     s = sub.add_parser(
@@ -59,7 +69,10 @@ def register(sub: Any) -> None:
     s.add_argument("--scenarios", type=_names, default=None, metavar="NAME,NAME,...")
     s.add_argument("--lambdas", type=_floats, default=[2.0, 8.0], metavar="L,L,...")
     s.add_argument("--penalties", type=_names, default=["path", "priority"], metavar="MODE,...")
+    add_schema_flags(s, (ClearanceParams,), title="clearance model")
+    add_params_file(s)
     _add_output_flags(s, repeats=5)
+    mark_parser(s)
     s.set_defaults(run=run_scenarios)
 
 
@@ -211,8 +224,9 @@ def write_figures(table: BenchTable, folder: Path, prefix: str) -> list[Path]:
 
 def run_paper(args: argparse.Namespace) -> int:
     folder = plot_dir(args.plot)
-    table = paper_table(compat=args.compat, weights=args.lambdas, repeats=args.repeats)
-    if args.compat == "seed":
+    compat = resolve(args, SearchParams).compat
+    table = paper_table(compat=compat, weights=args.lambdas, repeats=args.repeats)
+    if compat == "seed":
         heading = (
             "Clearance A* — the paper's table reproduced (--compat seed): 4-connected BFS "
             "(Manhattan) clearance, penalty λ/(d+1) in f only, d_min 0, unknown = free"
@@ -224,15 +238,16 @@ def run_paper(args: argparse.Namespace) -> int:
         )
     emit(table, args, heading)
     if folder is not None:
-        write_figures(table, folder, "paper-seed" if args.compat == "seed" else "paper")
+        write_figures(table, folder, "paper-seed" if compat == "seed" else "paper")
     return EXIT_OK
 
 
 def run_scenarios(args: argparse.Namespace) -> int:
     folder = plot_dir(args.plot)
     table = scenario_table(
-        args.scenarios, weights=args.lambdas, penalties=args.penalties, repeats=args.repeats
-    )
+        args.scenarios, weights=args.lambdas, penalties=args.penalties, repeats=args.repeats,
+        clearance=resolve(args, ClearanceParams),
+    )  # fmt: skip
     heading = (
         "A* vs Clearance A* on the paper's scenarios and on five that exercise clearance "
         "(exact Euclidean clearance; every planner keeps the same d_min)"
