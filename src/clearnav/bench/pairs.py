@@ -83,43 +83,28 @@ def sample_pairs(
     >>> all(p.distance_m >= 3.0 for p in pairs), len(pairs)
     (True, 2)
     """
-    grid = nav.grid
-    floor = nav.min_clearance_cells
-    what = "to obstacle edges" if nav.floor_to == "edges" else "between centres"
     n = _validate.count("count", count)
     min_dist = _validate.non_negative("min_distance_m", min_distance_m)
-    res = grid.resolution_m
-    passable = passable_known_free(nav)
-    labels, n_comp = label_components(passable)
-    where = f"map {grid.name or '(unnamed)'} ({grid.width}x{grid.height} cells, {res:g} m/cell)"
-    rule = (
-        f"two known-free cells with clearance >= {floor:.3g} cells {what}, connected and at least "
-        f"{min_dist:g} m apart"
-    )
-    if n_comp == 0:
+    grid = nav.grid
+    what = "to obstacle edges" if nav.floor_to == "edges" else "between centres"
+    floor = f"clearance >= {nav.min_clearance_cells:.3g} cells {what}"
+    where = (f"map {grid.name or '(unnamed)'} ({grid.width}x{grid.height} cells, "
+             f"{grid.resolution_m:g} m/cell)")  # fmt: skip
+    rule = f"two known-free cells with {floor}, connected and at least {min_dist:g} m apart"
+    regions = _Regions.of(passable_known_free(nav), grid.resolution_m)
+    if regions.count == 0:
         raise NoFreePairError(
-            f"{where} has no free cell with clearance >= {floor:.3g} cells {what} "
-            f"({int(grid.free.sum())} known-free cells in all); need {rule}"
+            f"{where} has no free cell with {floor} ({int(grid.free.sum())} known-free cells "
+            f"in all); need {rule}"
         )
-    ys, xs = np.nonzero(passable)
-    comp = labels[ys, xs]
-    order = np.argsort(comp, kind="stable")
-    xs_sorted, ys_sorted, comp_sorted = xs[order], ys[order], comp[order]
-    bounds = np.searchsorted(comp_sorted, np.arange(1, n_comp + 2))
-    first, last = bounds[:-1], bounds[1:]
-    x_lo = np.minimum.reduceat(xs_sorted, first)
-    x_hi = np.maximum.reduceat(xs_sorted, first)
-    y_lo = np.minimum.reduceat(ys_sorted, first)
-    y_hi = np.maximum.reduceat(ys_sorted, first)
-    extent_m = np.hypot(x_hi - x_lo, y_hi - y_lo) * res
-    # Necessary for a far-enough pair in a component; checked exactly per start below.
-    eligible = (last - first >= 2) & (extent_m >= min_dist)
+    # Necessary for a far-enough pair in a region; checked exactly per start below.
+    eligible = (regions.last - regions.first >= 2) & (regions.extent_m >= min_dist)
     if not eligible.any():
         raise NoFreePairError(
             f"{where}: no {rule}; the widest connected free region spans "
-            f"{float(extent_m.max()):.2f} m"
+            f"{float(regions.extent_m.max()):.2f} m"
         )
-    candidates = np.nonzero(eligible[comp - 1])[0]  # indices into xs/ys, row-major
+    candidates = np.nonzero(eligible[regions.comp - 1])[0]  # indices into xs/ys, row-major
     rng = np.random.default_rng(seed)
     pairs: list[PlanningPair] = []
     max_starts = 1000 + 100 * n
@@ -127,32 +112,9 @@ def sample_pairs(
     while len(pairs) < n and tries < max_starts:
         tries += 1
         i = int(candidates[rng.integers(len(candidates))])
-        sx, sy = int(xs[i]), int(ys[i])
-        c = int(comp[i]) - 1
-        lo, hi = int(first[c]), int(last[c])
-        goal = None
-        for _ in range(_GOAL_DRAWS):
-            j = int(rng.integers(lo, hi))
-            d = math.hypot(int(xs_sorted[j]) - sx, int(ys_sorted[j]) - sy) * res
-            if d >= min_dist and d > 0:
-                goal = j
-                break
-        if goal is None:
-            gx, gy = xs_sorted[lo:hi], ys_sorted[lo:hi]
-            dist = np.hypot(gx - sx, gy - sy) * res
-            far = np.nonzero((dist >= min_dist) & (dist > 0))[0]
-            if far.size == 0:
-                continue
-            goal = lo + int(far[rng.integers(far.size)])
-        gx_, gy_ = int(xs_sorted[goal]), int(ys_sorted[goal])
-        pairs.append(
-            PlanningPair(
-                index=len(pairs),
-                start=(sx, sy),
-                goal=(gx_, gy_),
-                distance_m=math.hypot(gx_ - sx, gy_ - sy) * res,
-            )
-        )
+        pair = regions.pair_from(i, rng, min_dist, index=len(pairs))
+        if pair is not None:
+            pairs.append(pair)
     if not pairs:
         raise NoFreePairError(f"{where}: no {rule} (tried {tries} start cells)")
     if len(pairs) < n:
@@ -161,3 +123,76 @@ def sample_pairs(
             f"start cells; lower --min-distance-m or --robot-radius"
         )
     return tuple(pairs)
+
+
+@dataclass(frozen=True, eq=False)
+class _Regions:
+    """The passable cells grouped by 4-connected region (component), with their extents.
+
+    ``xs``/``ys``/``comp`` list the cells row-major with their region (1..count);
+    ``xs_sorted``/``ys_sorted`` list them region by region, region ``c`` (from 0)
+    spanning ``first[c]:last[c]``; ``extent_m`` is each region's bounding-box diagonal.
+    """
+
+    count: int
+    res: float
+    xs: NDArray[np.intp]
+    ys: NDArray[np.intp]
+    comp: NDArray[np.int32]
+    xs_sorted: NDArray[np.intp]
+    ys_sorted: NDArray[np.intp]
+    first: NDArray[np.intp]
+    last: NDArray[np.intp]
+    extent_m: NDArray[np.float64]
+
+    @classmethod
+    def of(cls, passable: NDArray[np.bool_], res: float) -> _Regions:
+        labels, count = label_components(passable)
+        ys, xs = np.nonzero(passable)
+        comp = labels[ys, xs]
+        order = np.argsort(comp, kind="stable")
+        xs_sorted, ys_sorted = xs[order], ys[order]
+        bounds = np.searchsorted(comp[order], np.arange(1, count + 2))
+        first, last = bounds[:-1], bounds[1:]
+        if count:
+            x_lo, x_hi = (
+                np.minimum.reduceat(xs_sorted, first),
+                np.maximum.reduceat(xs_sorted, first),
+            )
+            y_lo, y_hi = (
+                np.minimum.reduceat(ys_sorted, first),
+                np.maximum.reduceat(ys_sorted, first),
+            )
+            extent_m = np.hypot(x_hi - x_lo, y_hi - y_lo) * res
+        else:
+            extent_m = np.empty(0, dtype=np.float64)
+        return cls(count, res, xs, ys, comp, xs_sorted, ys_sorted, first, last, extent_m)
+
+    def pair_from(
+        self, i: int, rng: np.random.Generator, min_dist: float, *, index: int
+    ) -> PlanningPair | None:
+        """A goal for start cell ``i`` in its region, at least ``min_dist`` away, or None.
+
+        A few uniform draws first; if they all fall too close, one draw among every
+        far-enough cell of the region.
+        """
+        sx, sy = int(self.xs[i]), int(self.ys[i])
+        c = int(self.comp[i]) - 1
+        lo, hi = int(self.first[c]), int(self.last[c])
+        goal = None
+        for _ in range(_GOAL_DRAWS):
+            j = int(rng.integers(lo, hi))
+            d = math.hypot(int(self.xs_sorted[j]) - sx, int(self.ys_sorted[j]) - sy) * self.res
+            if d >= min_dist and d > 0:
+                goal = j
+                break
+        if goal is None:
+            gx, gy = self.xs_sorted[lo:hi], self.ys_sorted[lo:hi]
+            dist = np.hypot(gx - sx, gy - sy) * self.res
+            far = np.nonzero((dist >= min_dist) & (dist > 0))[0]
+            if far.size == 0:
+                return None
+            goal = lo + int(far[rng.integers(far.size)])
+        gx_, gy_ = int(self.xs_sorted[goal]), int(self.ys_sorted[goal])
+        return PlanningPair(index=index, start=(sx, sy), goal=(gx_, gy_),
+                            distance_m=math.hypot(gx_ - sx, gy_ - sy) * self.res)  # fmt: skip
