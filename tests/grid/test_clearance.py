@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import doctest
 import math
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -20,10 +21,11 @@ from clearnav.grid import (
     OccupancyGrid,
     clearance_map,
     d_min_from_radius,
+    edge_clearance_map,
     euclidean_distance_transform,
 )
 from clearnav.grid import clearance as clearance_module
-from tests.support.oracles import bfs_obstacle_steps, border_distance
+from tests.support.oracles import bfs_obstacle_steps, border_distance, brute_force_edge_distance
 from tests.support.strategies import blocked_grids
 
 # Hand-drawn map, x = column to the right, y = row downwards as printed:
@@ -66,6 +68,17 @@ HAND_DRAWN_CHESSBOARD = [
     [1, 0, 1, 1, 1],
     [1, 0, 0, 0, 1],
     [1, 1, 1, 1, 1],
+]
+# Squared distances in half cells to the nearest blocked *square* (edge clearance),
+# e.g. (4, 0) is 5² + 1² = 26 from the square of (1, 1) and 1² + 5² = 26 from that
+# of (3, 3); (3, 1) is 3 half cells from the square of (1, 1) along x and from that
+# of (3, 3) along y.
+HAND_DRAWN_EDGE_HALF_CELLS_SQ = [
+    [2, 1, 2, 10, 26],
+    [1, 0, 1, 9, 10],
+    [1, 0, 1, 1, 2],
+    [1, 0, 0, 0, 1],
+    [2, 1, 1, 1, 2],
 ]
 # The same map with the outside ring as an obstacle: the border caps every cell
 # at min(x + 1, y + 1, 5 - x, 5 - y).
@@ -121,6 +134,9 @@ def test_hand_drawn_5x5_all_metrics() -> None:
         clearance_map(HAND_DRAWN, metric="manhattan", border_is_obstacle=True).distance_cells,
         HAND_DRAWN_MANHATTAN_BORDER,
     )
+    edge = np.sqrt(np.array(HAND_DRAWN_EDGE_HALF_CELLS_SQ, dtype=np.float64)) / 2
+    np.testing.assert_array_equal(edge_clearance_map(HAND_DRAWN).distance_cells, edge)
+    np.testing.assert_allclose(brute_force_edge_distance(HAND_DRAWN), edge, rtol=0, atol=1e-12)
 
 
 def test_euclidean_distance_transform_wrapper() -> None:
@@ -205,12 +221,17 @@ def test_manhattan_overestimates_euclidean_on_movingai_room(movingai_dir: Path) 
 # -- occupancy grids -----------------------------------------------------------
 
 
-def test_occupancy_grid_unknown_policy_and_resolution() -> None:
+def _grid_with_unknown() -> OccupancyGrid:
+    """5x5 cells of 0.05 m, cell (0, 2) occupied and cell (4, 2) unknown."""
     occupied = np.zeros((5, 5), dtype=bool)
     occupied[2, 0] = True
     unknown = np.zeros((5, 5), dtype=bool)
     unknown[2, 4] = True
-    grid = OccupancyGrid(occupied, resolution_m=0.05, unknown=unknown)
+    return OccupancyGrid(occupied, resolution_m=0.05, unknown=unknown)
+
+
+def test_occupancy_grid_unknown_policy_and_resolution() -> None:
+    grid = _grid_with_unknown()
     safe = clearance_map(grid, metric="manhattan")
     paper = clearance_map(grid, metric="manhattan", unknown="free")
     assert safe.at(4, 2) == 0.0
@@ -218,6 +239,21 @@ def test_occupancy_grid_unknown_policy_and_resolution() -> None:
     assert safe.resolution_m == 0.05
     np.testing.assert_allclose(safe.distance_m, safe.distance_cells * 0.05)
     assert safe.distance_m[2, 3] == pytest.approx(0.05)
+    assert not safe.to_edges
+    assert "to cell edges" not in repr(safe)
+
+
+def test_edge_clearance_map_fields_and_unknown_policy() -> None:
+    grid = _grid_with_unknown()
+    safe = edge_clearance_map(grid)
+    free = edge_clearance_map(grid, unknown="free")
+    assert safe.to_edges and safe.metric == "euclidean" and not safe.border_is_obstacle
+    assert safe.resolution_m == 0.05
+    assert safe.at(4, 2) == 0.0
+    assert free.at(4, 2) == 3.5
+    assert safe.distance_m[2, 3] == pytest.approx(0.025)
+    assert not safe.distance_cells.flags.writeable
+    assert "euclidean to cell edges" in repr(safe)
 
 
 def test_clearance_map_fields_and_helpers() -> None:
@@ -229,6 +265,9 @@ def test_clearance_map_fields_and_helpers() -> None:
     assert cmap.max_finite() == 3.0
     assert clearance_map(np.zeros((2, 2), dtype=bool)).max_finite() == 0.0
     assert "5x5 cells" in repr(cmap)
+    # A numpy bool is accepted and stored as a bool; the annotation says bool.
+    edges = ClearanceMap(np.zeros((2, 2)), to_edges=np.bool_(True))  # type: ignore[arg-type]
+    assert edges.to_edges is True
 
 
 def test_distance_cells_is_read_only() -> None:
@@ -262,10 +301,9 @@ def test_clearance_map_copies_writable_input() -> None:
     ],
 )
 def test_bad_arrays_raise_map_error(value: NDArray[np.generic], match: str) -> None:
-    with pytest.raises(MapError, match=match):
-        clearance_map(value)
-    with pytest.raises(MapError, match=match):
-        euclidean_distance_transform(value)
+    for build in (clearance_map, edge_clearance_map, euclidean_distance_transform):
+        with pytest.raises(MapError, match=match):
+            build(value)
 
 
 def test_unknown_metric_lists_valid_ones() -> None:
@@ -277,11 +315,12 @@ def test_unknown_metric_lists_valid_ones() -> None:
         assert repr(metric) in message
 
 
-def test_bad_options_raise_parameter_error() -> None:
+@pytest.mark.parametrize("build", [clearance_map, edge_clearance_map])
+def test_bad_options_raise_parameter_error(build: Callable[..., ClearanceMap]) -> None:
     with pytest.raises(ParameterError, match="unknown"):
-        clearance_map(HAND_DRAWN, unknown="maybe")  # type: ignore[arg-type]
-    with pytest.raises(ParameterError, match="border_is_obstacle"):
-        clearance_map(HAND_DRAWN, border_is_obstacle="yes")  # type: ignore[arg-type]
+        build(HAND_DRAWN, unknown="maybe")
+    with pytest.raises(ParameterError, match="border_is_obstacle must be a bool"):
+        build(HAND_DRAWN, border_is_obstacle="yes")
 
 
 @pytest.mark.parametrize(
@@ -292,6 +331,11 @@ def test_bad_options_raise_parameter_error() -> None:
         ({"distance_cells": np.zeros((0, 0))}, MapError, "non-empty 2-D"),
         ({"distance_cells": np.ones((2, 2)), "resolution_m": 0.0}, ParameterError, "resolution_m"),
         ({"distance_cells": np.ones((2, 2)), "metric": "l1"}, ParameterError, "metric"),
+        (
+            {"distance_cells": np.ones((2, 2)), "to_edges": 1},
+            ParameterError,
+            "to_edges must be a bool, got 1",
+        ),
     ],
 )
 def test_clearance_map_dataclass_validates(
@@ -354,6 +398,7 @@ def test_public_names() -> None:
         "Metric",
         "clearance_map",
         "d_min_from_radius",
+        "edge_clearance_map",
         "euclidean_distance_transform",
     ):
         assert name in clearnav.grid.__all__

@@ -23,28 +23,69 @@ Cell = tuple[int, int]
 # --- distance fields (clearnav.grid) ---------------------------------------------------
 
 
-def brute_force_euclidean(blocked: NDArray[np.bool_]) -> NDArray[np.float64]:
-    """min over blocked cells of the centre-to-centre distance; inf if none. O(cells²)."""
+def _min_over_blocked(
+    blocked: NDArray[np.bool_],
+    distance: Callable[[NDArray[np.int64], NDArray[np.int64]], NDArray[np.floating | np.integer]],
+) -> NDArray[np.float64]:
+    """min over blocked cells (sx, sy) of ``distance(x - sx, y - sy)`` at every cell (x, y).
+
+    inf where no cell is blocked. O(cells²): one whole-grid evaluation per blocked cell.
+    """
     h, w = blocked.shape
+    ys, xs = np.mgrid[0:h, 0:w]
     out = np.full((h, w), math.inf)
-    sources = [(int(x), int(y)) for y, x in zip(*np.nonzero(blocked), strict=True)]
-    for y in range(h):
-        for x in range(w):
-            for sx, sy in sources:
-                out[y, x] = min(out[y, x], math.hypot(x - sx, y - sy))
+    for sy, sx in zip(*np.nonzero(blocked), strict=True):
+        np.minimum(out, distance(xs - sx, ys - sy), out=out)
     return out
+
+
+def brute_force_euclidean(blocked: NDArray[np.bool_]) -> NDArray[np.float64]:
+    """Centre-to-centre distance to the nearest blocked cell; inf if none. O(cells²)."""
+    return _min_over_blocked(blocked, np.hypot)
 
 
 def brute_force_squared_euclidean(blocked: NDArray[np.bool_]) -> NDArray[np.float64]:
     """Like :func:`brute_force_euclidean`, squared and exact in integers."""
-    h, w = blocked.shape
-    out = np.full((h, w), math.inf)
-    sources = [(int(x), int(y)) for y, x in zip(*np.nonzero(blocked), strict=True)]
-    for y in range(h):
-        for x in range(w):
-            for sx, sy in sources:
-                out[y, x] = min(out[y, x], (x - sx) ** 2 + (y - sy) ** 2)
+    return _min_over_blocked(blocked, lambda dx, dy: dx**2 + dy**2)
+
+
+def point_to_squares(
+    points: NDArray[np.float64], blocked: NDArray[np.bool_]
+) -> NDArray[np.float64]:
+    """Exact distance from each (x, y) point, shape (N, 2), to the union of blocked squares.
+
+    Cell (x, y) is the closed unit square centred on (x, y); inf when none is blocked.
+    """
+    ys, xs = np.nonzero(blocked)
+    out = np.full(points.shape[0], math.inf)
+    if xs.size == 0:
+        return out
+    for start in range(0, points.shape[0], 4096):
+        chunk = points[start : start + 4096]
+        gap_x = np.maximum(np.abs(chunk[:, :1] - xs[None, :]) - 0.5, 0.0)
+        gap_y = np.maximum(np.abs(chunk[:, 1:] - ys[None, :]) - 0.5, 0.0)
+        out[start : start + 4096] = np.hypot(gap_x, gap_y).min(axis=1)
     return out
+
+
+def brute_force_edge_distance(blocked: NDArray[np.bool_]) -> NDArray[np.float64]:
+    """Distance from each cell centre to the nearest blocked cell's square; inf if none."""
+    h, w = blocked.shape
+    ys, xs = np.mgrid[0:h, 0:w]
+    centres = np.stack([xs.ravel(), ys.ravel()], axis=1).astype(np.float64)
+    return point_to_squares(centres, blocked).reshape(h, w)
+
+
+def brute_force_squared_edge_half_cells(blocked: NDArray[np.bool_]) -> NDArray[np.float64]:
+    """Like :func:`brute_force_edge_distance`, squared and in half cells: exact integers."""
+
+    def squared_gap(dx: NDArray[np.int64], dy: NDArray[np.int64]) -> NDArray[np.int64]:
+        # A square |d| cells away has its near edge 2|d| - 1 half cells away, 0 if d = 0.
+        gap_x, gap_y = np.maximum(2 * np.abs(dx) - 1, 0), np.maximum(2 * np.abs(dy) - 1, 0)
+        out: NDArray[np.int64] = gap_x**2 + gap_y**2
+        return out
+
+    return _min_over_blocked(blocked, squared_gap)
 
 
 def bfs_obstacle_steps(blocked: NDArray[np.bool_], connectivity: int) -> NDArray[np.float64]:
@@ -72,7 +113,10 @@ def bfs_obstacle_steps(blocked: NDArray[np.bool_], connectivity: int) -> NDArray
 
 
 def border_distance(h: int, w: int) -> NDArray[np.float64]:
-    """Distance of each cell to the ring just outside an empty (H, W) map, any metric."""
+    """Distance of each cell to the ring just outside an empty (H, W) map, any metric.
+
+    To the ring's squares (the edge distance) it is half a cell less.
+    """
     ys, xs = np.mgrid[0:h, 0:w]
     out: NDArray[np.float64] = np.minimum.reduce([xs + 1, ys + 1, w - xs, h - ys]).astype(
         np.float64

@@ -38,158 +38,58 @@ _COLUMN_BLOCK = 256
 _ROW_BLOCK = 16
 
 
-@njit(cache=True)
-def _column_sweeps(blocked: NDArray[np.bool_], out: NDArray[np.float64], x0: int, x1: int) -> None:
-    """Distance in cells along y to the nearest blocked cell of each column ``x0 <= x < x1``.
-
-    This is the exact 1-D transform of the 0/inf function of the first FH pass;
-    for a binary input it reduces to two linear sweeps. Sweeping whole rows (over
-    x inside, y outside) keeps every memory access contiguous in the ``[y, x]``
-    layout, where walking one column at a time would stride by ``W``.
-    """
-    H = blocked.shape[0]
-    for x in range(x0, x1):
-        out[0, x] = 0.0 if blocked[0, x] else np.inf
-    for y in range(1, H):
-        for x in range(x0, x1):
-            # inf + 1 stays inf: columns without an obstacle stay unreachable.
-            out[y, x] = 0.0 if blocked[y, x] else out[y - 1, x] + 1.0
-    for y in range(H - 2, -1, -1):
-        for x in range(x0, x1):
-            below = out[y + 1, x] + 1.0
-            if below < out[y, x]:
-                out[y, x] = below
-
-
 @njit(cache=True, parallel=True)
 def _column_pass(blocked: NDArray[np.bool_], out: NDArray[np.float64]) -> None:
-    """Squared distance along y to the nearest blocked cell centre in the same column."""
-    H, W = blocked.shape
-    n_blocks = (W + _COLUMN_BLOCK - 1) // _COLUMN_BLOCK
-    for b in prange(n_blocks):
-        x0 = b * _COLUMN_BLOCK
-        x1 = min(x0 + _COLUMN_BLOCK, W)
-        _column_sweeps(blocked, out, x0, x1)
-        for y in range(H):
-            for x in range(x0, x1):
-                d = out[y, x]
-                out[y, x] = d * d
+    """First FH pass: distance in cells along y to the nearest blocked cell of the same column.
 
-
-@njit(cache=True, parallel=True)
-def _edge_column_pass(blocked: NDArray[np.bool_], out: NDArray[np.float64]) -> None:
-    """Squared y-gap, in half cells, to the nearest blocked cell *square* in the same column.
-
-    A square ``d`` cells away along y has its near edge ``d - 1/2`` cells away, so
-    the gap is ``max(2 d - 1, 0)`` half cells: 0 on the blocked cell itself.
+    This is the exact 1-D transform of the 0/inf function; for a binary input it
+    reduces to two linear sweeps. Sweeping whole rows of a column block (over x
+    inside, y outside) keeps every memory access contiguous in the ``[y, x]``
+    layout, where walking one column at a time would stride by ``W``. Both
+    transforms start from it: the row pass turns it into the squared gap it needs.
     """
     H, W = blocked.shape
     n_blocks = (W + _COLUMN_BLOCK - 1) // _COLUMN_BLOCK
     for b in prange(n_blocks):
         x0 = b * _COLUMN_BLOCK
         x1 = min(x0 + _COLUMN_BLOCK, W)
-        _column_sweeps(blocked, out, x0, x1)
-        for y in range(H):
+        for x in range(x0, x1):
+            out[0, x] = 0.0 if blocked[0, x] else np.inf
+        for y in range(1, H):
             for x in range(x0, x1):
-                gap = max(2.0 * out[y, x] - 1.0, 0.0)
-                out[y, x] = gap * gap
+                # inf + 1 stays inf: columns without an obstacle stay unreachable.
+                out[y, x] = 0.0 if blocked[y, x] else out[y - 1, x] + 1.0
+        for y in range(H - 2, -1, -1):
+            for x in range(x0, x1):
+                below = out[y + 1, x] + 1.0
+                if below < out[y, x]:
+                    out[y, x] = below
 
 
 @njit(cache=True)
-def _envelope_row(
+def _lower_envelope(
     f: NDArray[np.float64],
+    offset: float,
     v: NDArray[np.int32],
     z: NDArray[np.float64],
     out: NDArray[np.float64],
 ) -> None:
-    """1-D FH transform ``out[q] = sqrt(min_p (q - p)^2 + f[p])`` of one row.
+    """1-D FH transform ``out[q] = min_p (q + offset - p)^2 + f[p]``, squared.
 
-    ``f`` (length n) holds squared column distances, ``inf`` where a column has
-    no obstacle; those samples are skipped because ``inf - inf`` has no meaning in
-    the intersection formula. ``v`` (int32, >= n) and ``z`` (float64, >= n + 1)
-    are scratch space for the parabola apexes and the envelope breakpoints.
+    The lower envelope of one parabola per sample ``p`` of ``f`` (length m), apex
+    at ``p`` and height ``f[p]``, read at ``q + offset`` for each ``q`` of ``out``
+    (length n). Samples with ``f[p] = inf`` are skipped because ``inf - inf`` has
+    no meaning in the intersection formula; ``out`` is ``inf`` everywhere when all
+    are. With heights in multiples of 1/4 and an offset of 0 or 1/2, every sum and
+    square is exact in float64. ``v`` (int32, >= m) and ``z`` (float64, >= m + 1)
+    are scratch space for the parabola apexes and the envelope breakpoints; ``out``
+    must not alias ``f``.
     """
-    n = f.shape[0]
+    m = f.shape[0]
     k = -1
     s = 0.0
-    for q in range(n):
-        fq = f[q]
-        if fq == np.inf:
-            continue
-        if k < 0:
-            k = 0
-            v[0] = q
-            z[0] = -np.inf
-            continue
-        # z[0] = -inf, so the loop never pops the first parabola: k stays >= 0.
-        while True:
-            p = v[k]
-            s = ((fq + q * q) - (f[p] + p * p)) / (2.0 * (q - p))
-            if s <= z[k]:
-                k -= 1
-            else:
-                break
-        k += 1
-        v[k] = q
-        z[k] = s
-    if k < 0:
-        for q in range(n):
-            out[q] = np.inf
-        return
-    z[k + 1] = np.inf
-    j = 0
-    for q in range(n):
-        while z[j + 1] < q:
-            j += 1
-        p = v[j]
-        out[q] = np.sqrt((q - p) * (q - p) + f[p])
-
-
-@njit(cache=True, parallel=True)
-def _row_pass(out: NDArray[np.float64]) -> None:
-    """Second FH pass, in place: each row of squared column distances to distances."""
-    H, W = out.shape
-    n_blocks = (H + _ROW_BLOCK - 1) // _ROW_BLOCK
-    for b in prange(n_blocks):
-        f = np.empty(W, dtype=np.float64)
-        v = np.empty(W, dtype=np.int32)
-        z = np.empty(W + 1, dtype=np.float64)
-        for y in range(b * _ROW_BLOCK, min((b + 1) * _ROW_BLOCK, H)):
-            row = out[y]
-            f[:] = row
-            _envelope_row(f, v, z, row)
-
-
-@njit(cache=True)
-def _edge_envelope_row(
-    g: NDArray[np.float64],
-    h: NDArray[np.float64],
-    v: NDArray[np.int32],
-    z: NDArray[np.float64],
-    out: NDArray[np.float64],
-) -> None:
-    """Distance in cells from each cell centre of one row to the nearest blocked square.
-
-    Works in half cells, where cell ``p`` spans ``[2p, 2p + 2]`` and its centre is
-    ``2p + 1``. ``g`` (length n) holds each column's squared y-gap to its nearest
-    blocked square (``inf`` where it has none). The nearest point of a square in
-    another column lies on its near vertical edge ``u = 2p``, shared by columns
-    ``p - 1`` and ``p``, so that edge carries ``h[p] = min(g[p - 1], g[p])``; a
-    square in the query's own column is ``g[q]`` away. Hence
-    ``out[q] = sqrt(min(g[q], min_p (2q + 1 - 2p)^2 + h[p])) / 2``, the lower
-    envelope of ``n + 1`` parabolas at the even points evaluated at the odd ones.
-    All squared gaps are integers, so the result is exact. ``h`` (>= n + 1), ``v``
-    (int32, >= n + 1) and ``z`` (>= n + 2) are scratch space.
-    """
-    n = g.shape[0]
-    h[0] = g[0]
-    h[n] = g[n - 1]
-    for p in range(1, n):
-        h[p] = min(g[p - 1], g[p])
-    k = -1
-    s = 0.0
-    for p in range(n + 1):
-        fp = h[p]
+    for p in range(m):
+        fp = f[p]
         if fp == np.inf:
             continue
         if k < 0:
@@ -197,11 +97,10 @@ def _edge_envelope_row(
             v[0] = p
             z[0] = -np.inf
             continue
-        u = 2 * p
+        # z[0] = -inf, so the loop never pops the first parabola: k stays >= 0.
         while True:
             a = v[k]
-            ua = 2 * a
-            s = ((fp + u * u) - (h[a] + ua * ua)) / (2.0 * (u - ua))
+            s = ((fp + p * p) - (f[a] + a * a)) / (2.0 * (p - a))
             if s <= z[k]:
                 k -= 1
             else:
@@ -210,37 +109,92 @@ def _edge_envelope_row(
         v[k] = p
         z[k] = s
     if k < 0:
-        for q in range(n):
+        for q in range(out.shape[0]):
             out[q] = np.inf
         return
     z[k + 1] = np.inf
     j = 0
-    for q in range(n):
-        uq = 2 * q + 1
-        while z[j + 1] < uq:
+    for q in range(out.shape[0]):
+        u = q + offset
+        while z[j + 1] < u:
             j += 1
-        p = v[j]
-        du = uq - 2 * p
-        d2 = du * du + h[p]
-        if g[q] < d2:
-            d2 = g[q]
-        out[q] = 0.5 * np.sqrt(d2)
+        du = u - v[j]
+        out[q] = du * du + f[v[j]]
+
+
+@njit(cache=True)
+def _centre_row(
+    row: NDArray[np.float64], f: NDArray[np.float64], v: NDArray[np.int32], z: NDArray[np.float64]
+) -> None:
+    """One row, in place: column distances along y to distances to the nearest blocked centre.
+
+    Each column's squared distance ``f`` (length n) is a parabola with its apex on
+    the cell centre, read at the centres. ``v`` (>= n) and ``z`` (>= n + 1) are
+    scratch space.
+    """
+    n = row.shape[0]
+    for x in range(n):
+        f[x] = row[x] * row[x]
+    _lower_envelope(f, 0.0, v, z, row)
+    for x in range(n):
+        row[x] = np.sqrt(row[x])
+
+
+@njit(cache=True)
+def _edge_row(
+    row: NDArray[np.float64],
+    g: NDArray[np.float64],
+    h: NDArray[np.float64],
+    v: NDArray[np.int32],
+    z: NDArray[np.float64],
+) -> None:
+    """One row, in place: column distances along y to distances to the nearest blocked square.
+
+    A square ``d`` cells away along y has its near edge ``d - 1/2`` away, so each
+    column's squared y-gap ``g[x]`` (length n) is ``max(d - 1/2, 0)^2``, 0 on the
+    blocked cell itself. The nearest point of a square in another column lies on
+    its near vertical edge; edge ``p`` (at ``x = p - 1/2``, shared by columns
+    ``p - 1`` and ``p``) carries ``h[p] = min(g[p - 1], g[p])`` (length n + 1), and
+    a square in the query's own column is ``g[q]`` away. Hence
+    ``row[q] = sqrt(min(g[q], min_p (q + 1/2 - p)^2 + h[p]))``: the lower envelope
+    of parabolas on the edges read at the centres. Every squared gap is a multiple
+    of 1/4, so the result is exact. ``v`` (>= n + 1) and ``z`` (>= n + 2) are
+    scratch space.
+    """
+    n = row.shape[0]
+    for x in range(n):
+        gap = max(row[x] - 0.5, 0.0)
+        g[x] = gap * gap
+    h[0] = g[0]
+    h[n] = g[n - 1]
+    for p in range(1, n):
+        h[p] = min(g[p - 1], g[p])
+    _lower_envelope(h, 0.5, v, z, row)
+    for x in range(n):
+        row[x] = np.sqrt(min(g[x], row[x]))
 
 
 @njit(cache=True, parallel=True)
-def _edge_row_pass(out: NDArray[np.float64]) -> None:
-    """Second pass of the edge transform, in place: squared y-gaps to distances in cells."""
+def _row_pass(out: NDArray[np.float64], to_edges: bool) -> None:
+    """Second FH pass, in place: each row of column distances to distances in cells.
+
+    To the nearest blocked cell square if ``to_edges`` (:func:`_edge_row`), else to
+    the nearest blocked cell centre (:func:`_centre_row`).
+    """
     H, W = out.shape
+    # One parabola per cell centre, or one per vertical cell edge.
+    m = W + 1 if to_edges else W
     n_blocks = (H + _ROW_BLOCK - 1) // _ROW_BLOCK
     for b in prange(n_blocks):
+        f = np.empty(m, dtype=np.float64)
+        v = np.empty(m, dtype=np.int32)
+        z = np.empty(m + 1, dtype=np.float64)
         g = np.empty(W, dtype=np.float64)
-        h = np.empty(W + 1, dtype=np.float64)
-        v = np.empty(W + 1, dtype=np.int32)
-        z = np.empty(W + 2, dtype=np.float64)
         for y in range(b * _ROW_BLOCK, min((b + 1) * _ROW_BLOCK, H)):
-            row = out[y]
-            g[:] = row
-            _edge_envelope_row(g, h, v, z, row)
+            if to_edges:
+                _edge_row(out[y], g, f, v, z)
+            else:
+                _centre_row(out[y], f, v, z)
 
 
 # The same passes compiled without threads: on small maps starting the thread
@@ -249,13 +203,21 @@ def _edge_row_pass(out: NDArray[np.float64]) -> None:
 # (Under NUMBA_DISABLE_JIT the decorated names are the plain functions already.)
 _column_pass_serial = njit(cache=True)(getattr(_column_pass, "py_func", _column_pass))
 _row_pass_serial = njit(cache=True)(getattr(_row_pass, "py_func", _row_pass))
-_edge_column_pass_serial = njit(cache=True)(
-    getattr(_edge_column_pass, "py_func", _edge_column_pass)
-)
-_edge_row_pass_serial = njit(cache=True)(getattr(_edge_row_pass, "py_func", _edge_row_pass))
 
 # Maps smaller than this many cells use the serial passes.
 PARALLEL_MIN_CELLS = 512 * 512
+
+
+def _two_passes(blocked: NDArray[np.bool_], to_edges: bool) -> NDArray[np.float64]:
+    """Both FH passes, threaded on large maps; see :func:`_row_pass` for ``to_edges``."""
+    out = np.empty(blocked.shape, dtype=np.float64)
+    if blocked.size >= PARALLEL_MIN_CELLS:
+        _column_pass(blocked, out)
+        _row_pass(out, to_edges)
+    else:
+        _column_pass_serial(blocked, out)
+        _row_pass_serial(out, to_edges)
+    return out
 
 
 def euclidean_distance(blocked: NDArray[np.bool_]) -> NDArray[np.float64]:
@@ -271,26 +233,15 @@ def euclidean_distance(blocked: NDArray[np.bool_]) -> NDArray[np.float64]:
     (H, W) float64
         Distance in cells from each cell centre to the nearest blocked cell centre.
     """
-    out = np.empty(blocked.shape, dtype=np.float64)
-    if blocked.size >= PARALLEL_MIN_CELLS:
-        _column_pass(blocked, out)
-        _row_pass(out)
-    else:
-        _column_pass_serial(blocked, out)
-        _row_pass_serial(out)
-    return out
+    return _two_passes(blocked, False)
 
 
 def euclidean_edge_distance(blocked: NDArray[np.bool_]) -> NDArray[np.float64]:
     """Exact Euclidean distance from each cell centre to the nearest blocked cell square.
 
-    The same two FH passes as :func:`euclidean_distance`, on gaps measured in half
-    cells to the squares' edges rather than between centres.
-
-    Parameters
-    ----------
-    blocked : (H, W) bool, C-contiguous
-        True on blocked cells.
+    The same two FH passes as :func:`euclidean_distance`, on the same ``blocked``
+    mask, with the row pass's parabolas on the vertical cell edges and the gaps
+    measured to the squares' edges rather than between centres.
 
     Returns
     -------
@@ -299,14 +250,7 @@ def euclidean_edge_distance(blocked: NDArray[np.bool_]) -> NDArray[np.float64]:
         cell, the unit square around its centre: 0 on blocked cells, 0.5 beside one
         along an axis, ``inf`` everywhere when no cell is blocked.
     """
-    out = np.empty(blocked.shape, dtype=np.float64)
-    if blocked.size >= PARALLEL_MIN_CELLS:
-        _edge_column_pass(blocked, out)
-        _edge_row_pass(out)
-    else:
-        _edge_column_pass_serial(blocked, out)
-        _edge_row_pass_serial(out)
-    return out
+    return _two_passes(blocked, True)
 
 
 def neighbour_offsets(width: int, connectivity: int) -> NDArray[np.int64]:

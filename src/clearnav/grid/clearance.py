@@ -163,23 +163,25 @@ def _blocked_array(grid: OccupancyGrid | ArrayLike, unknown: UnknownPolicy) -> N
     return blocked
 
 
-def _validated_blocked(
-    grid: OccupancyGrid | ArrayLike, unknown: UnknownPolicy, border_is_obstacle: bool
-) -> tuple[NDArray[np.bool_], float]:
-    """The caller's private blocked mask and the resolution in m/cell, after validation."""
+def _clearance(
+    grid: OccupancyGrid | ArrayLike,
+    transform: Callable[[NDArray[np.bool_]], NDArray[np.float64]],
+    *,
+    unknown: UnknownPolicy,
+    border_is_obstacle: bool,
+    metric: Metric = "euclidean",
+    to_edges: bool = False,
+) -> ClearanceMap:
+    """The read-only map of ``transform(blocked)``, with the border padded in if it is an obstacle.
+
+    The one path from a public map function's options to its :class:`ClearanceMap`:
+    ``unknown`` and ``border_is_obstacle`` are validated here, ``transform`` gets
+    the caller's private C-contiguous mask.
+    """
     _validate.choice("unknown", unknown, UNKNOWN_POLICIES)
     if not isinstance(border_is_obstacle, bool | np.bool_):
         raise ParameterError(f"border_is_obstacle must be a bool, got {border_is_obstacle!r}")
-    resolution = grid.resolution_m if isinstance(grid, OccupancyGrid) else 1.0
-    return _blocked_array(grid, unknown), resolution
-
-
-def _locked_transform(
-    transform: Callable[[NDArray[np.bool_]], NDArray[np.float64]],
-    blocked: NDArray[np.bool_],
-    border_is_obstacle: bool,
-) -> NDArray[np.float64]:
-    """``transform(blocked)`` made read-only, with the map's border as obstacle if asked."""
+    blocked = _blocked_array(grid, unknown)
     if border_is_obstacle:
         # The ring just outside the map is the nearest possible border obstacle for
         # every metric (for the edge distance its squares cover the map's edge), so
@@ -189,7 +191,13 @@ def _locked_transform(
     else:
         distance = transform(blocked)
     distance.setflags(write=False)
-    return distance
+    return ClearanceMap(
+        distance,
+        metric=metric,
+        resolution_m=grid.resolution_m if isinstance(grid, OccupancyGrid) else 1.0,
+        border_is_obstacle=bool(border_is_obstacle),
+        to_edges=to_edges,
+    )
 
 
 def _distance(blocked: NDArray[np.bool_], metric: Metric) -> NDArray[np.float64]:
@@ -260,13 +268,12 @@ def clearance_map(
     1.0
     """
     _validate.choice("metric", metric, METRICS)
-    blocked, resolution = _validated_blocked(grid, unknown, border_is_obstacle)
-    distance = _locked_transform(lambda b: _distance(b, metric), blocked, border_is_obstacle)
-    return ClearanceMap(
-        distance,
+    return _clearance(
+        grid,
+        lambda blocked: _distance(blocked, metric),
+        unknown=unknown,
+        border_is_obstacle=border_is_obstacle,
         metric=metric,
-        resolution_m=resolution,
-        border_is_obstacle=bool(border_is_obstacle),
     )
 
 
@@ -325,15 +332,11 @@ def edge_clearance_map(
     >>> edge_clearance_map(blocked, border_is_obstacle=True).at(0, 2)
     0.5
     """
-    blocked, resolution = _validated_blocked(grid, unknown, border_is_obstacle)
-    distance = _locked_transform(
-        _distance_kernels.euclidean_edge_distance, blocked, border_is_obstacle
-    )
-    return ClearanceMap(
-        distance,
-        metric="euclidean",
-        resolution_m=resolution,
-        border_is_obstacle=bool(border_is_obstacle),
+    return _clearance(
+        grid,
+        _distance_kernels.euclidean_edge_distance,
+        unknown=unknown,
+        border_is_obstacle=border_is_obstacle,
         to_edges=True,
     )
 
