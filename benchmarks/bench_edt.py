@@ -93,6 +93,19 @@ def main(argv: list[str] | None = None) -> int:
         shutil.rmtree(cache_dir, ignore_errors=True)
 
 
+def _threading_layer(numba: object) -> str:
+    """numba's threading layer, or why it is not known yet.
+
+    The layer starts with the first threaded kernel call, and a warm process may
+    not have made one (the tiny grid above runs the serial passes).
+    """
+    try:
+        # numba defines threading_layer without listing it in an __all__ mypy can see.
+        return str(numba.threading_layer())  # type: ignore[attr-defined]
+    except ValueError:
+        return "not started yet"
+
+
 def run(args: argparse.Namespace) -> int:
     """Compile, check and time both implementations; 0 if the target is met, 2 if not."""
 
@@ -107,8 +120,7 @@ def run(args: argparse.Namespace) -> int:
     euclidean_distance_transform(np.eye(8, dtype=bool))
     first_call_s = time.perf_counter() - t0
     hits = sum(kernels._row_pass.stats.cache_hits.values())
-    # numba defines threading_layer without listing it in an __all__ mypy can see.
-    layer = numba.threading_layer()  # type: ignore[attr-defined]
+    layer = _threading_layer(numba)
     print(
         f"numba {numba.__version__} ({numba.get_num_threads()} threads, "
         f"layer {layer}), scipy {scipy.__version__}, "
