@@ -260,3 +260,22 @@ def test_compat_seed_plans_with_the_papers_default_d_min_0(
     assert data["d_min"] == 0.0 and data["floor_to"] == "centres" and data["border"] == "open"
     _, data = run_json(capsys, *argv, "--robot-radius", "0.4")
     assert data["d_min"] == pytest.approx(2.0)  # the paper's radius / resolution
+
+
+def test_a_closed_pipe_is_not_a_traceback() -> None:
+    # `clearnav ... | head -1`: the reader leaves before the output is written.
+    proc = subprocess.Popen(
+        [str(Path(sys.executable).with_name("clearnav")), "bench", "paper", "--compat", "seed",
+         "--repeats", "1"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+    )  # fmt: skip
+    assert proc.stdout is not None and proc.stderr is not None
+    proc.stdout.close()  # before the table is printed
+    try:
+        err = proc.stderr.read().decode()
+        code = proc.wait(timeout=120)
+    finally:
+        proc.kill()
+        proc.stderr.close()
+    assert "Traceback" not in err and "BrokenPipe" not in err, err
+    assert code == 141  # 128 + SIGPIPE, as a shell tool reports it

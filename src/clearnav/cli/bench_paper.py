@@ -122,7 +122,8 @@ def table_text(table: BenchTable, heading: str) -> str:
         radius = (
             ""
             if info.robot_radius_m is None
-            else f", robot radius {info.robot_radius_m:g} m (d_min {info.d_min:g} cells)"
+            else f", robot radius {info.robot_radius_m:g} m (floor {info.d_min:g} cells to "
+            "obstacle edges)"
         )
         lines += [
             "",
@@ -229,12 +230,13 @@ def run_paper(args: argparse.Namespace) -> int:
     if compat == "seed":
         heading = (
             "Clearance A* — the paper's table reproduced (--compat seed): 4-connected BFS "
-            "(Manhattan) clearance, penalty λ/(d+1) in f only, d_min 0, unknown = free"
+            "(Manhattan) clearance, penalty λ/(d+1) in f only, d_min 0, unknown = free, open border"
         )
     else:
         heading = (
             "Clearance A* — clearnav's defaults on the paper's maps: exact Euclidean clearance, "
-            "penalty in the path cost (step × (1 + λ/(d+1))), d_min 0, octile A*"
+            "penalty in the path cost (step × (1 + λ/(d+1))), d_min 0 (a point robot), unknown "
+            "cells and the map edge as obstacles, octile A*"
         )
     emit(table, args, heading)
     if folder is not None:
@@ -250,7 +252,8 @@ def run_scenarios(args: argparse.Namespace) -> int:
     )  # fmt: skip
     heading = (
         "A* vs Clearance A* on the paper's scenarios and on five that exercise clearance "
-        "(exact Euclidean clearance; every planner keeps the same d_min)"
+        "(exact Euclidean clearance; every planner keeps the same floor, measured to obstacle "
+        "edges)"
     )
     emit(table, args, heading)
     if folder is not None:

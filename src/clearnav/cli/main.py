@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import argparse
+import os
+import signal
 import sys
 from collections.abc import Sequence
 
@@ -37,6 +39,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         return fail("out of memory: the map (or the run) is too large for this machine")
     except KeyboardInterrupt:
         return 130
+    except BrokenPipeError:
+        # The reader went away (``clearnav ... | head``): stop quietly, as cat does.
+        # Point stdout at devnull so the interpreter's final flush does not fail too.
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 128 + signal.SIGPIPE
     return code
 
 
