@@ -13,6 +13,8 @@ deterministically so golden results stay stable.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
+from typing import TypeVar
 
 import numpy as np
 from numba import njit
@@ -54,9 +56,141 @@ def _grown(values: np.ndarray, used: int, capacity: int) -> np.ndarray:
 
 @njit(cache=True, inline="always")
 def _before(fa: float, ha: float, fb: float, hb: float) -> bool:
-    # Order of the open list: smaller f first, then smaller h (deeper node).
-    # Bitwise operators keep it free of branches.
+    # Strict lexicographic order (fa, ha) < (fb, hb) of the binary heaps:
+    # best_first_search orders by (f, h), smaller h (deeper node) first;
+    # seed_search by (f, x * height_p + y). Bitwise operators keep it free of branches.
     return (fa < fb) | ((fa == fb) & (ha < hb))
+
+
+# Binary min-heaps in parallel arrays: slot i holds (nodes[i], keys[i], ties[i]),
+# ordered by _before(key, tie); the children of slot i are 2i + 1 and 2i + 2.
+# ``pos`` is the position index of an indexed heap (pos[node] = its slot, kept up
+# to date by every move, which is what decrease-key needs); a heap that allows
+# duplicates passes an empty array and gets no index. Capacity is the caller's:
+# push only when size < nodes.shape[0] (see _heap_grown).
+#
+# The helpers are inlined by LLVM (forceinline), not at the Numba IR level
+# (inline="always"): IR-level inlining makes every array argument a new
+# reference, and the incref/decref pairs it adds around each push and pop are
+# not pruned inside the search loop (the kernels ran 1.1-2.0x slower, measured).
+# They allocate nothing, so they are compiled without reference counting
+# (_nrt=False); inlined, they cost what the code written out in each kernel did.
+# One set of types (int32 nodes, float64 keys and ties, int32 pos) serves every
+# kernel, so each helper is compiled once.
+
+_F = TypeVar("_F", bound=Callable[..., object])
+
+
+def _heap_helper(func: _F) -> _F:
+    """``njit`` for the heap helpers: cached, inlined by LLVM, no reference counting."""
+    # _nrt is a private numba option, so numba's type stubs do not list it.
+    jit = njit(cache=True, forceinline=True, _nrt=False)  # type: ignore[call-overload]
+    out: _F = jit(func)
+    return out
+
+
+@njit(cache=True)
+def _heap_grown(
+    nodes: np.ndarray, keys: np.ndarray, ties: np.ndarray, size: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The heap's arrays with twice the capacity and the first ``size`` entries kept."""
+    cap = 2 * nodes.shape[0]
+    return _grown(nodes, size, cap), _grown(keys, size, cap), _grown(ties, size, cap)
+
+
+@_heap_helper
+def _heap_sift_up(
+    nodes: np.ndarray,
+    keys: np.ndarray,
+    ties: np.ndarray,
+    pos: np.ndarray,
+    i: int,
+    node: int,
+    key: float,
+    tie: float,
+) -> None:
+    """Put (node, key, tie) into the hole at slot ``i``, moving it up while it comes first.
+
+    Entries it passes move down one level; an equal entry stays above (strict order).
+    """
+    indexed = pos.shape[0] > 0
+    while i > 0:
+        up = (i - 1) >> 1
+        if not _before(key, tie, keys[up], ties[up]):
+            break
+        moved = nodes[up]
+        nodes[i] = moved
+        keys[i] = keys[up]
+        ties[i] = ties[up]
+        if indexed:
+            pos[moved] = i
+        i = up
+    nodes[i] = node
+    keys[i] = key
+    ties[i] = tie
+    if indexed:
+        pos[node] = i
+
+
+@_heap_helper
+def _heap_push(
+    nodes: np.ndarray,
+    keys: np.ndarray,
+    ties: np.ndarray,
+    pos: np.ndarray,
+    size: int,
+    node: int,
+    key: float,
+    tie: float,
+) -> None:
+    """Add an entry to a heap of ``size`` entries (the caller counts it and checks capacity)."""
+    _heap_sift_up(nodes, keys, ties, pos, size, node, key, tie)
+
+
+@_heap_helper
+def _heap_decrease_key(
+    nodes: np.ndarray,
+    keys: np.ndarray,
+    ties: np.ndarray,
+    pos: np.ndarray,
+    node: int,
+    key: float,
+    tie: float,
+) -> None:
+    """Give ``node``, found through the index ``pos``, a key that does not come later."""
+    _heap_sift_up(nodes, keys, ties, pos, pos[node], node, key, tie)
+
+
+@_heap_helper
+def _heap_pop(
+    nodes: np.ndarray, keys: np.ndarray, ties: np.ndarray, pos: np.ndarray, size: int
+) -> int:
+    """Remove the root of a heap of ``size + 1`` entries and return its node.
+
+    Bottom-up: walk the hole down to a leaf along the child that comes first (one
+    branch-free comparison per level), then sift the former last entry up from
+    there; it usually belongs near the bottom. The root's own ``pos`` is left to
+    the caller.
+    """
+    root: int = nodes[0]
+    if size > 0:
+        indexed = pos.shape[0] > 0
+        i = 0
+        while True:
+            c = 2 * i + 1
+            if c + 1 < size:
+                c += _before(keys[c + 1], ties[c + 1], keys[c], ties[c])
+            elif c >= size:
+                break
+            moved = nodes[c]
+            nodes[i] = moved
+            keys[i] = keys[c]
+            ties[i] = ties[c]
+            if indexed:
+                pos[moved] = i
+            i = c
+        _heap_sift_up(nodes, keys, ties, pos, i, nodes[size], keys[size], ties[size])
+    return root
 
 
 @njit(cache=True)
@@ -95,11 +229,10 @@ def best_first_search(
 
     Returns (status, expansions).
     """
-    cap = 1024
-    heap_node = np.empty(cap, np.int32)
-    heap_f = np.empty(cap, np.float64)
-    heap_h = np.empty(cap, np.float64)
-    size = 0
+    # The open list: an indexed heap ordered by (f, h), see _heap_sift_up.
+    heap_node = np.empty(1024, np.int32)
+    heap_f = np.empty(1024, np.float64)
+    heap_h = np.empty(1024, np.float64)
     goal_x = goal % width_p
     goal_y = goal // width_p
     n_off = offsets.shape[0]
@@ -109,51 +242,14 @@ def best_first_search(
     g[start] = 0.0
     parent[start] = -1
     h0 = h_scale * _heuristic(h_kind, start % width_p - goal_x, start // width_p - goal_y)
-    heap_node[0] = start
-    heap_f[0] = h0 + (prio_add[start] if use_prio else 0.0)
-    heap_h[0] = h0
-    pos[start] = 0
+    f0 = h0 + (prio_add[start] if use_prio else 0.0)
+    _heap_push(heap_node, heap_f, heap_h, pos, 0, start, f0, h0)
     size = 1
     expansions = 0
 
     while size > 0:
-        node = heap_node[0]
-        # Pop the root. Bottom-up: walk the hole down to a leaf along the smaller
-        # child (one branch-free comparison per level), then sift the former last
-        # entry up from there; it usually belongs near the bottom.
         size -= 1
-        if size > 0:
-            ln = heap_node[size]
-            lf = heap_f[size]
-            lh = heap_h[size]
-            i = 0
-            while True:
-                c = 2 * i + 1
-                if c + 1 < size:
-                    c += _before(heap_f[c + 1], heap_h[c + 1], heap_f[c], heap_h[c])
-                elif c >= size:
-                    break
-                moved = heap_node[c]
-                heap_node[i] = moved
-                heap_f[i] = heap_f[c]
-                heap_h[i] = heap_h[c]
-                pos[moved] = i
-                i = c
-            while i > 0:
-                up = (i - 1) >> 1
-                if _before(lf, lh, heap_f[up], heap_h[up]):
-                    moved = heap_node[up]
-                    heap_node[i] = moved
-                    heap_f[i] = heap_f[up]
-                    heap_h[i] = heap_h[up]
-                    pos[moved] = i
-                    i = up
-                else:
-                    break
-            heap_node[i] = ln
-            heap_f[i] = lf
-            heap_h[i] = lh
-            pos[ln] = i
+        node = _heap_pop(heap_node, heap_f, heap_h, pos, size)
         pos[node] = CLOSED
         if node == goal:
             return STATUS_FOUND, expansions
@@ -184,38 +280,18 @@ def best_first_search(
                 f = g_weight * tg + h
                 if use_prio:
                     f += prio_add[nb]
-                if size == cap:
-                    cap *= 2
-                    heap_node = _grown(heap_node, size, cap)
-                    heap_f = _grown(heap_f, size, cap)
-                    heap_h = _grown(heap_h, size, cap)
-                i = size
+                if size == heap_node.shape[0]:
+                    heap_node, heap_f, heap_h = _heap_grown(heap_node, heap_f, heap_h, size)
+                _heap_push(heap_node, heap_f, heap_h, pos, size, nb, f, h)
                 size += 1
             elif tg < g[nb]:
                 g[nb] = tg
                 parent[nb] = node
-                i = p
-                h = heap_h[i]
+                h = heap_h[p]
                 f = g_weight * tg + h
                 if use_prio:
                     f += prio_add[nb]
-            else:
-                continue
-            # Sift up from slot i.
-            while i > 0:
-                up = (i - 1) >> 1
-                if _before(f, h, heap_f[up], heap_h[up]):
-                    heap_node[i] = heap_node[up]
-                    heap_f[i] = heap_f[up]
-                    heap_h[i] = heap_h[up]
-                    pos[heap_node[i]] = i
-                    i = up
-                else:
-                    break
-            heap_node[i] = nb
-            heap_f[i] = f
-            heap_h[i] = h
-            pos[nb] = i
+                _heap_decrease_key(heap_node, heap_f, heap_h, pos, nb, f, h)
     return STATUS_NO_PATH, expansions
 
 
@@ -439,47 +515,28 @@ def seed_search(
     ``occupied`` decides corner cutting, ``passable`` (not occupied and clearance
     ≥ d_min) decides entry. ``g`` must be filled with +inf, ``closed`` with 0.
     """
-    cap = 1024
-    heap_f = np.empty(cap, np.float64)
-    heap_k = np.empty(cap, np.int64)
-    heap_n = np.empty(cap, np.int32)
+    # The open list: a heap ordered by (f, key) with key = x * height_p + y, which
+    # is the paper's (f, x, y) order. The key is held as a float64 (exact below
+    # 2**53) so this heap and best_first_search's share one compiled set of heap
+    # helpers. Duplicates are allowed, so it has no index. Equal (f, key) pairs
+    # are copies of one entry (the key names the cell), so the order is total and
+    # any correct binary heap pops the same sequence as the paper's heapq.
+    heap_n = np.empty(1024, np.int32)
+    heap_f = np.empty(1024, np.float64)
+    heap_k = np.empty(1024, np.float64)
+    no_index = np.empty(0, np.int32)
     goal_x = goal % width_p
     goal_y = goal // width_p
     g[start] = 0.0
     parent[start] = -1
-    heap_f[0] = 0.0
-    heap_k[0] = (start % width_p) * height_p + start // width_p
-    heap_n[0] = start
+    key0 = float((start % width_p) * height_p + start // width_p)
+    _heap_push(heap_n, heap_f, heap_k, no_index, 0, start, 0.0, key0)
     size = 1
     expansions = 0
     n_off = offsets.shape[0]
     while size > 0:
-        node = heap_n[0]
         size -= 1
-        if size > 0:
-            lf = heap_f[size]
-            lk = heap_k[size]
-            ln = heap_n[size]
-            i = 0
-            while True:
-                c = 2 * i + 1
-                if c >= size:
-                    break
-                if c + 1 < size and (
-                    heap_f[c + 1] < heap_f[c]
-                    or (heap_f[c + 1] == heap_f[c] and heap_k[c + 1] < heap_k[c])
-                ):
-                    c += 1
-                if heap_f[c] < lf or (heap_f[c] == lf and heap_k[c] < lk):
-                    heap_f[i] = heap_f[c]
-                    heap_k[i] = heap_k[c]
-                    heap_n[i] = heap_n[c]
-                    i = c
-                else:
-                    break
-            heap_f[i] = lf
-            heap_k[i] = lk
-            heap_n[i] = ln
+        node = _heap_pop(heap_n, heap_f, heap_k, no_index, size)
         if closed[node] != 0:
             continue
         if node == goal:
@@ -503,26 +560,11 @@ def seed_search(
                 dx = nb % width_p - goal_x
                 dy = nb // width_p - goal_y
                 f = tg + math.sqrt(float(dx * dx + dy * dy)) + penalty[nb]
-                key = (nb % width_p) * height_p + nb // width_p
-                if size == cap:
-                    cap *= 2
-                    heap_f = _grown(heap_f, size, cap)
-                    heap_k = _grown(heap_k, size, cap)
-                    heap_n = _grown(heap_n, size, cap)
-                i = size
+                key = float((nb % width_p) * height_p + nb // width_p)
+                if size == heap_n.shape[0]:
+                    heap_n, heap_f, heap_k = _heap_grown(heap_n, heap_f, heap_k, size)
+                _heap_push(heap_n, heap_f, heap_k, no_index, size, nb, f, key)
                 size += 1
-                while i > 0:
-                    up = (i - 1) >> 1
-                    if f < heap_f[up] or (f == heap_f[up] and key < heap_k[up]):
-                        heap_f[i] = heap_f[up]
-                        heap_k[i] = heap_k[up]
-                        heap_n[i] = heap_n[up]
-                        i = up
-                    else:
-                        break
-                heap_f[i] = f
-                heap_k[i] = key
-                heap_n[i] = nb
     return STATUS_NO_PATH, expansions
 
 
