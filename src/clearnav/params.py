@@ -181,11 +181,6 @@ class ParamSpec:
             out = float(value)
             if not math.isfinite(out):
                 raise ParameterError(f"{name} must be a finite number, got {value!r}")
-            if abs(out) > FLOAT_LIMIT:
-                raise ParameterError(
-                    f"{name} = {value!r} is beyond ±{FLOAT_LIMIT:g}, where the arithmetic "
-                    "loses its meaning"
-                )
         if self.choices is not None and out not in self.choices:
             options = ", ".join(repr(c) for c in self.choices)
             raise ParameterError(f"{name} must be one of {options}; got {value!r}")
@@ -197,6 +192,11 @@ class ParamSpec:
         )
         if bad:
             raise ParameterError(f"{name} must be {self.rule()}, got {value!r}")
+        if self.kind == "float" and abs(out) > FLOAT_LIMIT:
+            raise ParameterError(
+                f"{name} = {value!r} is beyond ±{FLOAT_LIMIT:g}, where the search and "
+                "simulation arithmetic in float64 stops being exact enough"
+            )
         return out
 
 

@@ -279,3 +279,22 @@ def test_a_closed_pipe_is_not_a_traceback() -> None:
         proc.stderr.close()
     assert "Traceback" not in err and "BrokenPipe" not in err, err
     assert code == 141  # 128 + SIGPIPE, as a shell tool reports it
+
+
+def test_a_world_point_on_a_cell_boundary_lands_in_that_cell(
+    rosmaps_dir: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # willow: 0.1 m/cell from (0, 0); y = 52.8 m is the lower edge of row 528, and
+    # 52.8 / 0.1 is 527.9999999999999 in binary.
+    code = main(["plan", str(rosmaps_dir / "willow-2010-02-18-0.10.yaml"), "--world", "--start",
+                 "32.0", "52.8", "--goal", "33.0", "52.8", "--json"])  # fmt: skip
+    # The 0.2 m robot does not fit at that corner of the room: the message names the cell.
+    assert code == 2 and "start cell (320, 528)" in capsys.readouterr().err
+
+
+def test_a_huge_lambda_is_refused_with_the_flag_and_the_range(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    err = run_error(capsys, "plan", "scenario:open-world", "--start", "5", "5", "--goal", "95",
+                    "95", "--lambda", "1e308")  # fmt: skip
+    assert "--lambda must be in [0, 1e+06], got 1e+308" in err

@@ -114,3 +114,23 @@ def test_repr_names_the_essentials() -> None:
 def test_non_finite_world_point() -> None:
     with pytest.raises(ParameterError, match="x_m must be a finite"):
         OccupancyGrid(np.zeros((2, 2), bool)).world_to_cell(math.nan, 0.0)
+
+
+@pytest.mark.parametrize(
+    ("res", "origin", "point", "cell"),
+    [
+        (0.1, 0.0, 0.3, 3),  # 0.3 / 0.1 = 2.9999999999999996 in binary
+        (0.1, 0.0, 0.7, 7),
+        (0.05, 0.0, 26.4, 528),  # willow-like: a boundary written in metres
+        (0.05, -10.0, -9.85, 3),
+        (0.1, 0.0, 0.35, 3),  # inside a cell: plain floor
+        (0.1, 0.0, 0.2999, 2),
+        (0.1, 0.0, -0.1, -1),
+    ],
+)
+def test_points_on_boundaries_land_in_the_half_open_cell(
+    res: float, origin: float, point: float, cell: int
+) -> None:
+    grid = OccupancyGrid(np.zeros((4, 4), dtype=bool), resolution_m=res, origin_x_m=origin,
+                         origin_y_m=origin)  # fmt: skip
+    assert grid.world_to_cell(point, point) == (cell, cell)

@@ -48,6 +48,18 @@ def _bool_grid(name: str, value: ArrayLike) -> NDArray[np.bool_]:
     return out
 
 
+# Quotients this close to an integer are that integer (a boundary written in metres).
+_BOUNDARY_CELLS = 1e-9
+
+
+def _cell_index(q: float) -> int:
+    """``floor(q)``, with values within ``_BOUNDARY_CELLS`` of an integer snapped to it."""
+    nearest = round(q)
+    if abs(q - nearest) <= _BOUNDARY_CELLS * max(1.0, abs(q)):
+        return int(nearest)
+    return math.floor(q)
+
+
 @dataclass(frozen=True, eq=False)
 class OccupancyGrid:
     """A 2-D occupancy grid with metric placement, like ``nav_msgs/OccupancyGrid``.
@@ -171,13 +183,22 @@ class OccupancyGrid:
     def world_to_cell(self, x_m: float, y_m: float) -> tuple[int, int]:
         """Cell ``(x, y)`` containing the world point; may lie outside the grid.
 
+        Cells are half-open, ``[origin + i·res, origin + (i+1)·res)``, so a point on a
+        boundary belongs to the cell above it. Decimal metres are rarely exact in
+        binary (0.3 / 0.1 is 2.9999999999999996), so a quotient within 1e-9 cells of an
+        integer counts as that integer: ``world_to_cell(0.3, 0.3)`` at 0.1 m/cell is
+        cell (3, 3), as written.
+
         Raises :class:`~clearnav.errors.ParameterError` for non-finite input.
+
+        >>> OccupancyGrid(np.zeros((5, 5), dtype=bool), resolution_m=0.1).world_to_cell(0.3, 0.3)
+        (3, 3)
         """
         fx = _validate.finite("x_m", x_m)
         fy = _validate.finite("y_m", y_m)
         return (
-            math.floor((fx - self.origin_x_m) / self.resolution_m),
-            math.floor((fy - self.origin_y_m) / self.resolution_m),
+            _cell_index((fx - self.origin_x_m) / self.resolution_m),
+            _cell_index((fy - self.origin_y_m) / self.resolution_m),
         )
 
     def cells_to_world(self, cells: ArrayLike) -> NDArray[np.float64]:
