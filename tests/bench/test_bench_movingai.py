@@ -179,7 +179,9 @@ def test_bad_limit_exits_2(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -
 def test_plot_writes_the_summary_png(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     write_suite(tmp_path, "one")
     write_suite(tmp_path, "two")
-    out_dir = tmp_path / "figs" / "new"  # created on demand
+    out_dir = tmp_path / "new"  # created on demand; its parent must exist, as for plan --plot
+    code, _, err = run(capsys, str(tmp_path), "--plot", str(out_dir / "deeper"))
+    assert code == 2 and "does not exist" in err
     code, _, err = run(capsys, str(tmp_path), "--plot", str(out_dir))
     assert code == 0, err
     png = out_dir / "movingai_summary.png"

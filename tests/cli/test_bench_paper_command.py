@@ -149,7 +149,7 @@ def test_unusable_plot_folder_exits_2(tmp_path: Path, capsys: pytest.CaptureFixt
     blocker = tmp_path / "file"
     blocker.write_text("")
     code, _, err = run(capsys, "bench", "paper", "--repeats", "1", "--plot", str(blocker / "x"))
-    assert code == 2 and "cannot create plot folder" in err
+    assert code == 2 and "does not exist" in err  # its parent is a file, not a folder
     if os.geteuid() != 0:  # root writes anywhere
         locked = tmp_path / "locked"
         locked.mkdir(mode=0o500)

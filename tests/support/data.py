@@ -14,11 +14,19 @@ REPO_ROOT = Path(__file__).resolve().parents[2]
 
 
 def shared_data_dir() -> Path | None:
-    """The shared data folder, or None when this clone has none."""
+    """The shared data folder, or None when this clone has none.
+
+    ``$CLEARNAV_SHARED_DATA``, when set, must name a folder: a typo there would
+    otherwise skip every real-data test without a word, so it is an error.
+    """
     env = os.environ.get("CLEARNAV_SHARED_DATA")
-    candidates = [Path(env)] if env else []
-    candidates.append(REPO_ROOT.parent / "shared" / "data")
-    for path in candidates:
-        if path.is_dir():
-            return path
-    return None
+    if env:
+        path = Path(env)
+        if not path.is_dir():
+            raise FileNotFoundError(
+                f"CLEARNAV_SHARED_DATA={env!r} is not a folder; unset it to use "
+                "../shared/data next to the checkout, or point it at the data"
+            )
+        return path
+    default = REPO_ROOT.parent / "shared" / "data"
+    return default if default.is_dir() else None

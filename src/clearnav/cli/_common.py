@@ -39,12 +39,31 @@ def print_json(obj: Any) -> None:
     print(json.dumps(json_safe(obj), allow_nan=False))
 
 
-def plot_dir(path: Path | None) -> Path | None:
-    """Create (if needed) and check the ``--plot`` folder; UsageError if unusable."""
+def output_file(flag: str, path: Path | None) -> Path | None:
+    """Check an output file's folder before any work: it must exist and be writable.
+
+    One rule for every output flag: the file or folder named is created, the folder
+    it goes in must already exist (as with ``--plot DIR`` of the benches).
+    """
     if path is None:
         return None
+    if not path.parent.is_dir():
+        raise UsageError(f"{flag} folder {str(path.parent)!r} does not exist")
+    if not os.access(path.parent, os.W_OK):
+        raise UsageError(f"{flag} folder {str(path.parent)!r} is not writable")
+    return path
+
+
+def plot_dir(path: Path | None) -> Path | None:
+    """Create the ``--plot`` folder (its parent must exist) and check it; UsageError if unusable."""
+    if path is None:
+        return None
+    if not path.parent.is_dir():
+        raise UsageError(
+            f"--plot: the folder {str(path.parent)!r} to create {path.name!r} in does not exist"
+        )
     try:
-        path.mkdir(parents=True, exist_ok=True)
+        path.mkdir(exist_ok=True)
     except OSError as exc:
         raise UsageError(
             f"--plot: cannot create plot folder {str(path)!r}: {exc.strerror}"

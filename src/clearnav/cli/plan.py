@@ -11,7 +11,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from clearnav.cli._common import EXIT_NO_PATH, EXIT_OK, UsageError, print_json
+from clearnav.cli._common import EXIT_NO_PATH, EXIT_OK, UsageError, output_file, print_json
 from clearnav.cli._flags import (
     add_params_file,
     add_schema_flags,
@@ -258,8 +258,7 @@ def _floor_text(nav: NavigationMap) -> str:
 
 def run(args: argparse.Namespace) -> int:
     grid = load_map(args.map)
-    if args.plot is not None and not args.plot.parent.is_dir():
-        raise UsageError(f"--plot folder {str(args.plot.parent)!r} does not exist")
+    output_file("--plot", args.plot)
     outcome = plan_from_args(args, grid)
     if args.json:
         print_json(outcome_json(outcome))

@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from clearnav.cli._common import EXIT_NO_PATH, EXIT_OK, UsageError, print_json
+from clearnav.cli._common import EXIT_NO_PATH, EXIT_OK, UsageError, output_file, print_json
 from clearnav.cli._flags import add_params_file, add_schema_flags, mark_parser, resolve
 from clearnav.cli.plan import PlanOutcome, add_planner_options, outcome_json, plan_from_args
 from clearnav.control import ControllerChoice, make_controller
@@ -53,8 +53,7 @@ def register(sub: Any) -> None:
 
 def _check_outputs(args: argparse.Namespace) -> None:
     for flag, path in (("--plot", args.plot), ("--animate", args.animate), ("--bag", args.bag)):
-        if path is not None and not path.parent.is_dir():
-            raise UsageError(f"{flag} folder {str(path.parent)!r} does not exist")
+        output_file(flag, path)
     if args.animate is not None and args.animate.suffix.lower() not in (".gif", ".mp4"):
         raise UsageError(f"--animate must name a .gif or .mp4 file, got {str(args.animate)!r}")
     if args.bag is not None and args.bag.exists():
