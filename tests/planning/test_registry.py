@@ -70,3 +70,17 @@ def test_options_a_planner_does_not_take_are_refused() -> None:
         GridPlanner(nav, "astar", min_clearance=2.0)
     with pytest.raises(ParameterError, match="differs from the NavigationMap's policy"):
         GridPlanner(nav, "astar", unknown="free")
+
+
+def test_grid_planner_repr_and_metrics_of_a_result() -> None:
+    from clearnav.planning import path_metrics
+
+    s = get_scenario("corridor")
+    nav = navigation_map(s.grid, robot_radius_m=0.2)
+    planner = GridPlanner(nav, "clearance-astar", weight=8.0)
+    assert repr(planner) == (
+        "GridPlanner(clearance-astar, λ=8 (path) on corridor 280x120 at 0.05 m/cell, "
+        "floor 6 cells, 8-connected)"
+    )
+    r = planner.plan(s.start_cell, s.goal_cell)
+    assert path_metrics(r, nav) == path_metrics(r.path_cells, nav.clearance)

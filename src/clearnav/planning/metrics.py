@@ -10,7 +10,9 @@ from numpy.typing import ArrayLike
 
 from clearnav.errors import ParameterError
 from clearnav.grid.clearance import ClearanceMap
+from clearnav.grid.navmap import NavigationMap
 from clearnav.planning._prepare import path_length_cells
+from clearnav.planning.result import PlanResult
 
 __all__ = ["PathMetrics", "path_metrics"]
 
@@ -39,9 +41,21 @@ class PathMetrics:
 
 
 def path_metrics(
-    path_cells: ArrayLike, clearance: ClearanceMap, *, safe_clearance: float = 3.0
+    path_cells: ArrayLike | PlanResult,
+    clearance: ClearanceMap | NavigationMap,
+    *,
+    safe_clearance: float = 3.0,
 ) -> PathMetrics:
     """Length and clearance statistics of an (N, 2) ``[x, y]`` cell path.
+
+    Parameters
+    ----------
+    path_cells : (N, 2) int array or PlanResult
+        The path's cells ``[x, y]`` (a result's ``path_cells``).
+    clearance : ClearanceMap or NavigationMap
+        The clearance to judge it by, cells (a navigation map's ``clearance``).
+    safe_clearance : float
+        Threshold of ``safe_fraction``, cells (the paper's 3).
 
     >>> from clearnav.grid import clearance_map
     >>> grid = np.zeros((3, 4), dtype=bool); grid[0, :] = True
@@ -49,6 +63,10 @@ def path_metrics(
     >>> round(m.length_cells, 4), m.min_clearance, round(m.mean_clearance, 4)
     (2.4142, 1.0, 1.6667)
     """
+    if isinstance(path_cells, PlanResult):
+        path_cells = path_cells.path_cells
+    if isinstance(clearance, NavigationMap):
+        clearance = clearance.clearance
     path = np.asarray(path_cells, dtype=np.int64).reshape(-1, 2)
     if not math.isfinite(safe_clearance):
         raise ParameterError(f"safe_clearance must be finite, got {safe_clearance!r}")

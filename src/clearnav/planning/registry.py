@@ -195,6 +195,7 @@ class GridPlanner:
             bfs=info.bfs,
         )
         self._workspace = _Workspace(self._prepared.passable.shape[0])
+        self._penalty = pen
         self.planner = info.name
 
     @classmethod
@@ -229,6 +230,20 @@ class GridPlanner:
     def prep_ms(self) -> float:
         """Time spent building the map-dependent arrays (clearance map apart), ms."""
         return self._prepared.prep_ms
+
+    def __repr__(self) -> str:
+        w = self._prepared.world
+        g = w.grid
+        lam = (
+            ""
+            if self._penalty is None
+            else f", λ={self._penalty.weight:g} ({self._penalty.penalty})"
+        )
+        return (
+            f"GridPlanner({self.planner}{lam} on {g.name or 'map'} {g.width}x{g.height} at "
+            f"{g.resolution_m:g} m/cell, floor {w.min_clearance:g} cells, "
+            f"{self._prepared.nb.offsets.size}-connected)"
+        )
 
     def plan(
         self, start: tuple[int, int], goal: tuple[int, int], *, max_expansions: int | None = None
