@@ -298,3 +298,26 @@ def test_a_huge_lambda_is_refused_with_the_flag_and_the_range(
     err = run_error(capsys, "plan", "scenario:open-world", "--start", "5", "5", "--goal", "95",
                     "95", "--lambda", "1e308")  # fmt: skip
     assert "--lambda must be in [0, 1e+06], got 1e+308" in err
+
+
+def test_resolution_and_origin_for_formats_without_them(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    np.save(tmp_path / "room.npy", np.zeros((40, 60), dtype=bool))
+    room = str(tmp_path / "room.npy")
+    assert main(["plan", room, "--start", "5", "5", "--goal", "50", "30"]) == 0
+    assert (
+        "1 m/cell, default: the format carries none, pass --resolution" in capsys.readouterr().out
+    )
+    code, data = run_json(capsys, "plan", room, "--start", "8", "8", "--goal", "50", "30",
+                          "--resolution", "0.05", "--origin", "-1", "2", "--robot-radius", "0.2")  # fmt: skip
+    assert code == 0
+    assert data["map"]["resolution_m"] == 0.05 and data["map"]["origin_m"] == [-1.0, 2.0]
+    assert data["map"]["resolution_source"] == "from --resolution"
+    assert data["d_min"] == pytest.approx(6.0)  # (0.2 + 0.1) m at 0.05 m/cell
+    code, data = run_json(capsys, "plan", room, "--world", "--start", "-0.7", "2.3", "--goal",
+                          "1.0", "3.0", "--resolution", "0.05", "--origin", "-1", "2")  # fmt: skip
+    assert data["start"] == [6, 6]
+    err = run_error(capsys, "plan", "scenario:dense", "--start", "2", "2", "--goal", "30", "31",
+                    "--resolution", "0.1")  # fmt: skip
+    assert "--resolution and --origin cannot be set" in err

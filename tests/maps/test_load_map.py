@@ -23,7 +23,7 @@ def test_scenario_spec() -> None:
     assert load_map("scenario:u-trap") is get_scenario("u-trap").grid
     with pytest.raises(ParameterError, match="valid names"):
         load_map("scenario:nope")
-    with pytest.raises(ParameterError, match="resolution_m cannot be set"):
+    with pytest.raises(ParameterError, match="resolution_m and origin_m cannot be set"):
         load_map("scenario:dense", resolution_m=1.0)
 
 

@@ -9,6 +9,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from clearnav.errors import ParameterError
+
 EXIT_OK = 0
 EXIT_NO_PATH = 1
 EXIT_BAD_INPUT = 2
@@ -71,3 +73,42 @@ def plot_dir(path: Path | None) -> Path | None:
     if not os.access(path, os.W_OK):
         raise UsageError(f"--plot: plot folder {str(path)!r} is not writable")
     return path
+
+
+def add_map_flags(p: Any) -> None:
+    """``--resolution`` and ``--origin`` for map formats that carry neither."""
+    p.add_argument(
+        "--resolution", type=float, default=None, metavar="M",
+        help="metres per cell of a MovingAI .map, .npy or image map, which carry none "
+        "[m] (default: 1, said in the output); not for map_server YAML or scenarios",
+    )  # fmt: skip
+    p.add_argument(
+        "--origin", type=float, nargs=2, default=None, metavar=("X", "Y"),
+        help="world position of the outer corner of cell (0, 0) for the same formats "
+        "[m] (default: 0 0)",
+    )  # fmt: skip
+
+
+def load_map_of(args: Any) -> tuple[Any, str]:
+    """The map named by ``args.map`` with ``--resolution``/``--origin``, and where its
+    resolution came from (for the text output)."""
+    from clearnav.maps import load_map
+
+    spec = str(args.map)
+    resolution = getattr(args, "resolution", None)
+    origin = getattr(args, "origin", None)
+    try:
+        grid = load_map(spec, resolution_m=resolution,
+                        origin_m=None if origin is None else (origin[0], origin[1]))  # fmt: skip
+    except ParameterError as exc:
+        message = str(exc).replace("resolution_m and origin_m", "--resolution and --origin")
+        raise UsageError(message) from None
+    if spec.startswith("scenario:"):
+        source = "built-in scenario"
+    elif spec.lower().endswith((".yaml", ".yml")):
+        source = "from the map's YAML"
+    elif resolution is not None:
+        source = "from --resolution"
+    else:
+        source = "default: the format carries none, pass --resolution"
+    return grid, source

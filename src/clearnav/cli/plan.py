@@ -11,7 +11,15 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from clearnav.cli._common import EXIT_NO_PATH, EXIT_OK, UsageError, output_file, print_json
+from clearnav.cli._common import (
+    EXIT_NO_PATH,
+    EXIT_OK,
+    UsageError,
+    add_map_flags,
+    load_map_of,
+    output_file,
+    print_json,
+)
 from clearnav.cli._flags import (
     add_params_file,
     add_schema_flags,
@@ -23,7 +31,6 @@ from clearnav.cli._flags import (
 from clearnav.errors import InsufficientClearanceError
 from clearnav.grid.navmap import ClearanceParams, NavigationMap, navigation_map
 from clearnav.grid.occupancy import OccupancyGrid
-from clearnav.maps import load_map
 from clearnav.params import specs
 from clearnav.planning import (
     PLANNERS,
@@ -66,6 +73,7 @@ def register(sub: Any) -> None:
     p.add_argument("--start", nargs=2, type=float, required=True, metavar=("X", "Y"))
     p.add_argument("--goal", nargs=2, type=float, required=True, metavar=("X", "Y"))
     p.add_argument("--world", action="store_true", help="X Y are metres in the map frame")
+    add_map_flags(p)
     add_planner_options(p)
     add_params_file(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
@@ -93,6 +101,7 @@ class PlanOutcome:
     start: tuple[int, int]
     goal: tuple[int, int]
     result: PlanResult
+    resolution_source: str = ""
 
     @property
     def grid(self) -> OccupancyGrid:
@@ -184,7 +193,8 @@ def plan_from_args(args: argparse.Namespace, grid: OccupancyGrid) -> PlanOutcome
             f"{exc}; the robot does not fit there (--robot-radius 0 --safety-margin 0 plans "
             "for a point, --border open treats the map edge as open space)"
         ) from None
-    return PlanOutcome(nav, config, start, goal, result)
+    return PlanOutcome(nav, config, start, goal, result,
+                       getattr(args, "resolution_source", ""))  # fmt: skip
 
 
 def outcome_json(o: PlanOutcome) -> dict[str, Any]:
@@ -220,6 +230,7 @@ def outcome_json(o: PlanOutcome) -> dict[str, Any]:
             "width": o.grid.width,
             "height": o.grid.height,
             "resolution_m": res,
+            "resolution_source": o.resolution_source,
             "origin_m": [o.grid.origin_x_m, o.grid.origin_y_m],
         },
     }
@@ -231,7 +242,7 @@ def outcome_text(o: PlanOutcome) -> str:
     lam = "" if o.weight is None else f" λ={o.weight:g}"
     lines = [
         f"{r.planner}{lam} on {o.grid.name or 'map'} ({o.grid.width}x{o.grid.height}, "
-        f"{o.grid.resolution_m:g} m/cell): {r.status.value}",
+        f"{o.grid.resolution_m:g} m/cell{_source(o)}): {r.status.value}",
         f"  start {o.start} -> goal {o.goal}; {_floor_text(o.nav)}",
     ]
     if r.found:
@@ -248,6 +259,10 @@ def outcome_text(o: PlanOutcome) -> str:
     return "\n".join(lines)
 
 
+def _source(o: PlanOutcome) -> str:
+    return f", {o.resolution_source}" if o.resolution_source else ""
+
+
 def _floor_text(nav: NavigationMap) -> str:
     border = "map edge is a wall" if nav.border_is_obstacle else "map edge is open"
     if nav.floor_to == "edges":
@@ -257,7 +272,7 @@ def _floor_text(nav: NavigationMap) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    grid = load_map(args.map)
+    grid, args.resolution_source = load_map_of(args)
     output_file("--plot", args.plot)
     outcome = plan_from_args(args, grid)
     if args.json:

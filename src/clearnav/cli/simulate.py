@@ -15,12 +15,19 @@ from typing import Any
 
 import numpy as np
 
-from clearnav.cli._common import EXIT_NO_PATH, EXIT_OK, UsageError, output_file, print_json
+from clearnav.cli._common import (
+    EXIT_NO_PATH,
+    EXIT_OK,
+    UsageError,
+    add_map_flags,
+    load_map_of,
+    output_file,
+    print_json,
+)
 from clearnav.cli._flags import add_params_file, add_schema_flags, mark_parser, resolve
 from clearnav.cli.plan import PlanOutcome, add_planner_options, outcome_json, plan_from_args
 from clearnav.control import ControllerChoice, make_controller
 from clearnav.grid.navmap import NavigationMap
-from clearnav.maps import load_map
 from clearnav.robot import RobotParams, RobotState
 from clearnav.sim import SimParams, SimResult, simulate
 
@@ -38,6 +45,7 @@ def register(sub: Any) -> None:
                    help="start position (and heading in radians; default along the path)")  # fmt: skip
     p.add_argument("--goal", nargs=2, type=float, required=True, metavar=("X", "Y"))
     p.add_argument("--world", action="store_true", help="X Y are metres in the map frame")
+    add_map_flags(p)
     add_planner_options(p, robot=False)
     add_schema_flags(p, (RobotParams,), title="robot")
     add_schema_flags(p, (ControllerChoice,), title="controller")
@@ -84,7 +92,7 @@ def run(args: argparse.Namespace) -> int:
     if len(args.start) not in (2, 3):
         raise UsageError(f"--start takes X Y or X Y YAW, got {len(args.start)} numbers")
     _check_outputs(args)
-    grid = load_map(args.map)
+    grid, args.resolution_source = load_map_of(args)
     sim_params = resolve(args, SimParams)
     controller_name = resolve(args, ControllerChoice).controller
     planned = plan_from_args(argparse.Namespace(**{**vars(args), "start": args.start[:2]}), grid)

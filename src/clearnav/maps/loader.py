@@ -21,7 +21,12 @@ ACCEPTED_KINDS = (
 )
 
 
-def load_map(spec: str | os.PathLike[str], *, resolution_m: float | None = None) -> OccupancyGrid:
+def load_map(
+    spec: str | os.PathLike[str],
+    *,
+    resolution_m: float | None = None,
+    origin_m: tuple[float, float] | None = None,
+) -> OccupancyGrid:
     """Load a grid from a scenario name or a map file, chosen by the suffix.
 
     Parameters
@@ -33,6 +38,9 @@ def load_map(spec: str | os.PathLike[str], *, resolution_m: float | None = None)
         Metres per cell for sources that carry none (``.map``, ``.npy``, images;
         default 1.0). Scenarios and ROS maps carry their own, so giving one there is
         an error.
+    origin_m : (float, float), optional
+        World position (metres) of the outer corner of cell (0, 0) for the same
+        sources (default (0, 0)); an error for scenarios and ROS maps.
 
     Returns
     -------
@@ -53,12 +61,18 @@ def load_map(spec: str | os.PathLike[str], *, resolution_m: float | None = None)
     resolution = None
     if resolution_m is not None:
         resolution = _validate.positive("resolution_m", resolution_m)
+    origin = None
+    if origin_m is not None:
+        origin = (
+            _validate.finite("origin x", origin_m[0]),
+            _validate.finite("origin y", origin_m[1]),
+        )
 
     if isinstance(spec, str) and spec.startswith(SCENARIO_PREFIX):
-        if resolution is not None:
+        if resolution is not None or origin is not None:
             raise ParameterError(
-                f"resolution_m cannot be set for {spec!r}: scenarios are fixed at their own "
-                f"resolution"
+                f"resolution_m and origin_m cannot be set for {spec!r}: scenarios are fixed at "
+                f"their own resolution and origin"
             )
         return get_scenario(spec).grid
 
@@ -69,21 +83,27 @@ def load_map(spec: str | os.PathLike[str], *, resolution_m: float | None = None)
         raise MapFormatError(f"map file {path} does not exist; accepted: {ACCEPTED_KINDS}")
     suffix = path.suffix.lower()
     if suffix in (".yaml", ".yml"):
-        if resolution is not None:
+        if resolution is not None or origin is not None:
             raise ParameterError(
-                f"resolution_m cannot be set for {path}: the YAML file gives the resolution"
+                f"resolution_m and origin_m cannot be set for {path}: the YAML file gives the "
+                "resolution and the origin"
             )
         return read_rosmap(path)
     res = 1.0 if resolution is None else resolution
     if suffix == ".map":
         grid = read_movingai_map(path)
-        if res == grid.resolution_m:
+    elif suffix == ".npy":
+        grid = read_npy_map(path, resolution_m=res)
+    elif suffix in IMAGE_SUFFIXES:
+        grid = read_image_map(path, resolution_m=res)
+    else:
+        grid = None
+    if grid is not None:
+        ox, oy = (0.0, 0.0) if origin is None else origin
+        if (res, ox, oy) == (grid.resolution_m, grid.origin_x_m, grid.origin_y_m):
             return grid
-        return OccupancyGrid(grid.occupied, resolution_m=res, unknown=grid.unknown, name=grid.name)
-    if suffix == ".npy":
-        return read_npy_map(path, resolution_m=res)
-    if suffix in IMAGE_SUFFIXES:
-        return read_image_map(path, resolution_m=res)
+        return OccupancyGrid(grid.occupied, resolution_m=res, origin_x_m=ox, origin_y_m=oy,
+                             unknown=grid.unknown_mask, name=grid.name)  # fmt: skip
     raise MapFormatError(
         f"{path}: unknown map file suffix {path.suffix!r}; accepted: {ACCEPTED_KINDS}"
     )
