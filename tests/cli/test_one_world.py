@@ -156,8 +156,8 @@ def test_simulate_builds_one_navigation_map_and_the_controller_uses_its_radius(
     monkeypatch.setattr(navmap.NavigationMap, "build", classmethod(build))
     monkeypatch.setattr(regulated.RegulatedPurePursuit, "__init__", init)
     # A fresh grid object so the navigation-map cache cannot answer.
-    monkeypatch.setattr("clearnav.cli.simulate.load_map",
-                        lambda _name: get_scenario("open-world").grid.__class__(
+    monkeypatch.setattr("clearnav.maps.load_map",
+                        lambda _name, **_kw: get_scenario("open-world").grid.__class__(
                             get_scenario("open-world").grid.occupied,
                             resolution_m=0.2, origin_x_m=-10.0, origin_y_m=-10.0))  # fmt: skip
     code, out = run_json(capsys, ["simulate", *OPEN_WORLD, "--controller", "regulated",
