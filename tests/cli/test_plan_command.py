@@ -204,6 +204,8 @@ def test_plot_writes_a_png(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -
         (["plan", "scenario:dense", "--start", "2", "2", "--goal", "30", "31", "--max-expansions", "0"], "--max-expansions must be >= 1"),
         (["plan", "scenario:dense", "--start", "2", "2", "--goal", "30", "31", "--plot", "/no/such/dir/x.png"], "does not exist"),
         (["plan", "scenario:open-world", "--world", "--start", "50", "0", "--goal", "1", "1"], "outside"),
+        (["plan", "scenario:open-world", "--world", "--start", "nan", "0", "--goal", "1", "1"], "--start nan 0: coordinates must be finite"),
+        (["plan", "scenario:open-world", "--start", "5", "5", "--goal", "inf", "1"], "--goal inf 1: coordinates must be finite"),
     ],
 )  # fmt: skip
 def test_bad_input_exits_2_with_a_message(

@@ -117,6 +117,8 @@ class PlanOutcome:
 def to_cell(grid: OccupancyGrid, xy: list[float], world: bool, name: str) -> tuple[int, int]:
     """A --start/--goal pair as a cell; metres when ``world``."""
     x, y = xy
+    if not all(math.isfinite(v) for v in (x, y)):
+        raise UsageError(f"--{name} {x:g} {y:g}: coordinates must be finite numbers")
     if world:
         return grid.world_to_cell(x, y)
     if not all(math.isfinite(v) and v == int(v) for v in (x, y)):

@@ -183,7 +183,7 @@ _METRIC_SCENARIOS: dict[
         (10.0, 6.0),
         ((4.9, 0.0, 5.1, 3.8), (4.9, 4.8, 5.1, 6.0)),
         (1.0, 1.0),
-        (9.0, 1.2),
+        (9.025, 1.175),  # the centre of cell (180, 23), the goal since the scenario was made
         "two rooms behind a wall with a 1.0 m door near one end",
     ),
     "warehouse": (
@@ -194,7 +194,7 @@ _METRIC_SCENARIOS: dict[
             for y0 in (1.2, 5.6)
         ),
         (1.0, 1.0),
-        (12.2, 8.2),
+        (12.175, 8.175),  # the centre of cell (243, 163), the goal since the scenario was made
         "rows of 0.8 m racks with 1.0 m aisles and a 1.2 m cross aisle",
     ),
     "u-trap-behind": (
