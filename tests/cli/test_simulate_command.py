@@ -106,3 +106,30 @@ def test_start_with_wrong_arity(capsys: pytest.CaptureFixture[str]) -> None:
         capsys, "simulate", "scenario:open-world", "--start", "5", "--goal", "9", "9"
     )
     assert code == 2 and "X Y or X Y YAW" in err
+
+
+def test_json_has_the_planned_path_and_on_request_the_trajectory(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    code, out, _ = run(capsys, "simulate", *OPEN_WORLD, "--json", "--trajectory")
+    data = json.loads(out)
+    assert code == 0 and len(data["plan"]["path_world"]) == len(data["plan"]["path"])
+    traj = data["trajectory"]
+    n = len(traj["t_s"])
+    assert n == round(data["time_s"] / data["dt_s"]) + 1
+    assert all(len(traj[k]) == n for k in ("x_m", "y_m", "yaw_rad", "v_mps", "omega_radps",
+                                           "contact"))  # fmt: skip
+    code, out, _ = run(capsys, "simulate", *OPEN_WORLD, "--json")
+    assert "trajectory" not in json.loads(out)
+
+
+def test_a_collision_says_why_the_margin_is_not_negative(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    # A* at the bare floor (no safety margin) grazes the corridor's corners; the paper's
+    # follower cuts them and touches.
+    code, out, _ = run(capsys, "simulate", "scenario:corridor", "--world", "--start", "1", "5.2",
+                       "--goal", "13", "0.8", "--planner", "astar", "--safety-margin", "0",
+                       "--controller", "paper")  # fmt: skip
+    assert code == 1 and ": collided" in out
+    assert "each step into an obstacle was refused" in out

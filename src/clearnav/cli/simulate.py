@@ -55,6 +55,9 @@ def register(sub: Any) -> None:
     p.add_argument("--plot", type=Path, default=None, metavar="FILE.png")
     p.add_argument("--animate", type=Path, default=None, metavar="FILE.gif|.mp4")
     p.add_argument("--bag", type=Path, default=None, metavar="DIR", help="write a rosbag2 (MCAP)")
+    p.add_argument("--trajectory", action="store_true",
+                   help="with --json: add the executed trajectory (t, x, y, yaw, v, omega, "
+                   "contact per step)")  # fmt: skip
     mark_parser(p)
     p.set_defaults(run=run)
 
@@ -106,6 +109,8 @@ def run(args: argparse.Namespace) -> int:
         controller = make_controller(controller_name, world=nav)
         result = simulate(nav, path, controller, start, robot=robot, params=sim_params)
     report = _report(controller_name, sim_params, planned, result)
+    if args.trajectory and result is not None:
+        report["trajectory"] = _trajectory(result)
     if args.json:
         print_json(report)
     else:
@@ -119,7 +124,6 @@ def _report(
     controller: str, p: SimParams, planned: PlanOutcome, result: SimResult | None
 ) -> dict[str, Any]:
     plan = outcome_json(planned)
-    plan.pop("path_world", None)
     base: dict[str, Any] = {
         "controller": controller,
         "robot_radius_m": planned.nav.robot_radius_m,
@@ -156,7 +160,27 @@ def _text(r: dict[str, Any]) -> str:
             f"  cross-track error: mean {r['cross_track_mean_m']:.3f} m, max "
             f"{r['cross_track_max_m']:.3f} m",
         ]
+    if r["outcome"] == "collided":
+        lines.append(
+            "  collided: the robot stayed in contact too long; each step into an obstacle was "
+            "refused (the paper's rule: no translation, rotation goes on), so the disc never "
+            "overlapped it and the margin stays >= 0"
+        )
     return "\n".join(lines)
+
+
+def _trajectory(result: SimResult) -> dict[str, list[Any]]:
+    """The executed run, one entry per step, rounded to 1e-6."""
+    t = result.trace
+
+    def col(values: Any) -> list[float]:
+        return [round(float(v), 6) for v in values]
+
+    return {
+        "t_s": col(t.t_s), "x_m": col(t.x_m), "y_m": col(t.y_m), "yaw_rad": col(t.yaw_rad),
+        "v_mps": col(t.v_mps), "omega_radps": col(t.omega_radps),
+        "contact": [bool(c) for c in t.contact],
+    }  # fmt: skip
 
 
 def _write_outputs(
