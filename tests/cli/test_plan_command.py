@@ -323,3 +323,11 @@ def test_resolution_and_origin_for_formats_without_them(
     err = run_error(capsys, "plan", "scenario:dense", "--start", "2", "2", "--goal", "30", "31",
                     "--resolution", "0.1")  # fmt: skip
     assert "--resolution and --origin cannot be set" in err
+
+
+def test_help_states_each_formats_row_order(capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit):
+        main(["plan", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert "Row 0 of a YAML map or an image is the top of the map" in text
+    assert "row 0 of a .npy or a MovingAI .map is y = 0" in text

@@ -65,7 +65,9 @@ def register(sub: Any) -> None:
         "plan",
         help="plan a path on a map",
         description="Plan one path. MAP is a map_server YAML, a MovingAI .map, an image, "
-        "a .npy bool array or scenario:NAME. Every planner keeps the robot's whole disc "
+        "a .npy bool array or scenario:NAME (clearnav scenarios lists them). Row 0 of a YAML "
+        "map or an image is the top of the map (the highest y); row 0 of a .npy or a MovingAI "
+        ".map is y = 0. Every planner keeps the robot's whole disc "
         "(--robot-radius, measured to obstacle edges) clear of obstacles; --d-min CELLS "
         "instead sets the paper's literal floor on the centre-to-centre clearance.",
     )
