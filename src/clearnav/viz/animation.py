@@ -17,7 +17,6 @@ from pathlib import Path
 import numpy as np
 from matplotlib.artist import Artist
 from matplotlib.axes import Axes
-from matplotlib.colors import ListedColormap
 from matplotlib.patches import Circle
 from numpy.typing import NDArray
 
@@ -62,27 +61,11 @@ def ffmpeg_path() -> str | None:
 
 def _map_axes(ax: Axes, grid: OccupancyGrid, clearance: ClearanceMap, *, zoom: bool = True) -> None:
     res = grid.resolution_m
-    extent = (
-        grid.origin_x_m,
-        grid.origin_x_m + grid.width * res,
-        grid.origin_y_m,
-        grid.origin_y_m + grid.height * res,
-    )
+    extent = _figures.map_extent(grid)
     heat = np.where(np.isfinite(clearance.distance_cells), clearance.distance_cells * res, np.nan)
     heat = np.ma.masked_where(grid.occupied | grid.unknown_mask, heat)
     ax.imshow(heat, origin="lower", extent=extent, cmap="viridis", alpha=0.85)
-    layers = np.zeros(grid.shape, dtype=np.int8)
-    layers[grid.unknown_mask] = 1
-    layers[grid.occupied] = 2
-    ax.imshow(
-        np.ma.masked_where(layers == 0, layers),
-        origin="lower",
-        extent=extent,
-        cmap=ListedColormap(["#9e9e9e", "#000000"]),
-        vmin=1,
-        vmax=2,
-        interpolation="nearest",
-    )
+    _figures.draw_obstacles(ax, grid)
     x0, x1, y0, y1 = _figures.known_view(grid) if zoom else extent
     ax.set_xlim(x0, x1)
     ax.set_ylim(y0, y1)

@@ -15,6 +15,7 @@ from clearnav.planning.result import PlanResult
 
 try:
     from matplotlib import patheffects
+    from matplotlib.axes import Axes
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.colors import ListedColormap
     from matplotlib.figure import Figure
@@ -40,6 +41,29 @@ def agg_figure(figsize: tuple[float, float], dpi: float) -> tuple[Figure, Figure
     return fig, FigureCanvasAgg(fig)
 
 
+def map_extent(grid: OccupancyGrid) -> tuple[float, float, float, float]:
+    """``(x0, x1, y0, y1)``: the map's outer edges in the world, metres (imshow's extent)."""
+    res = grid.resolution_m
+    return (grid.origin_x_m, grid.origin_x_m + grid.width * res,
+            grid.origin_y_m, grid.origin_y_m + grid.height * res)  # fmt: skip
+
+
+def draw_obstacles(ax: Axes, grid: OccupancyGrid) -> None:
+    """Unknown cells grey and occupied cells black over whatever the axes show."""
+    layers = np.zeros(grid.shape, dtype=np.int8)
+    layers[grid.unknown_mask] = 1
+    layers[grid.occupied] = 2
+    ax.imshow(
+        np.ma.masked_where(layers == 0, layers),
+        origin="lower",
+        extent=map_extent(grid),
+        cmap=ListedColormap(["#9e9e9e", "#000000"]),
+        vmin=1,
+        vmax=2,
+        interpolation="nearest",
+    )
+
+
 def known_view(grid: OccupancyGrid, margin_m: float = 0.5) -> tuple[float, float, float, float]:
     """World bounds of the known part of the map (plus a margin), metres.
 
@@ -50,8 +74,7 @@ def known_view(grid: OccupancyGrid, margin_m: float = 0.5) -> tuple[float, float
     ys, xs = np.nonzero(known)
     res = grid.resolution_m
     if xs.size == 0:
-        x0, y0 = grid.origin_x_m, grid.origin_y_m
-        return x0, x0 + grid.width * res, y0, y0 + grid.height * res
+        return map_extent(grid)
     x0 = grid.origin_x_m + xs.min() * res - margin_m
     x1 = grid.origin_x_m + (xs.max() + 1) * res + margin_m
     y0 = grid.origin_y_m + ys.min() * res - margin_m
@@ -85,12 +108,7 @@ def plot_plan(
             f"clearance shape {clearance.distance_cells.shape} differs from the grid's {grid.shape}"
         )
     res = grid.resolution_m
-    extent = (
-        grid.origin_x_m,
-        grid.origin_x_m + grid.width * res,
-        grid.origin_y_m,
-        grid.origin_y_m + grid.height * res,
-    )
+    extent = map_extent(grid)
     aspect = grid.height / grid.width
     fig, _ = agg_figure((8.0, max(3.0, min(12.0, 7.0 * aspect))), dpi)
     ax = fig.subplots()
@@ -102,19 +120,7 @@ def plot_plan(
         heat, origin="lower", extent=extent, cmap="viridis", vmin=0.0, vmax=max(vmax, 1e-9)
     )
     fig.colorbar(image, ax=ax, label="clearance to nearest obstacle (m)", shrink=0.85)
-    layers = np.zeros(grid.shape, dtype=np.int8)
-    layers[grid.unknown_mask] = 1
-    layers[grid.occupied] = 2
-    overlay = np.ma.masked_where(layers == 0, layers)
-    ax.imshow(
-        overlay,
-        origin="lower",
-        extent=extent,
-        cmap=ListedColormap(["#9e9e9e", "#000000"]),
-        vmin=1,
-        vmax=2,
-        interpolation="nearest",
-    )
+    draw_obstacles(ax, grid)
     for k, (label, result) in enumerate(paths.items()):
         if not result.found:
             ax.plot([], [], color=PATH_COLOURS[k % len(PATH_COLOURS)], label=f"{label}: no path")
