@@ -82,6 +82,7 @@ class World:
 
     grid: OccupancyGrid
     blocked: NDArray[np.bool_]
+    passable: NDArray[np.bool_]
     penalty_clearance: ClearanceMap | None
     floor_distance: NDArray[np.float64] | None
     min_clearance: float
@@ -127,6 +128,7 @@ def world_of(
         return World(
             grid=nav.grid,
             blocked=nav.blocked,
+            passable=nav.passable,
             penalty_clearance=nav.clearance,
             floor_distance=nav.floor_distance,
             min_clearance=nav.min_clearance_cells,
@@ -152,9 +154,14 @@ def world_of(
         clearance = clearance_map(grid, metric=metric or ClearanceParams.metric, unknown=policy,
                                   border_is_obstacle=border)  # fmt: skip
         clearance_ms = (time.perf_counter() - t0) * 1e3
+    blocked = grid.blocked(policy)
+    passable = ~blocked
+    if clearance is not None and d_min > 0.0:
+        passable &= clearance.distance_cells >= d_min
     return World(
         grid=grid,
-        blocked=grid.blocked(policy),
+        blocked=blocked,
+        passable=passable,
         penalty_clearance=clearance,
         floor_distance=None if clearance is None else clearance.distance_cells,
         min_clearance=d_min,
@@ -292,9 +299,7 @@ def prepare(
             "costs √2 < 2), so the path would not be optimal; use 'octile' or 'euclidean', "
             "or pass allow_inadmissible=True to accept a suboptimal path"
         )
-    free = ~world.blocked
-    if world.min_clearance > 0.0 and world.floor_distance is not None:
-        free &= world.floor_distance >= world.min_clearance
+    free = world.passable
     step_mult = _EMPTY
     prio_add = _EMPTY
     h_scale = 1.0
