@@ -181,8 +181,13 @@ def build_navmap(grid: OccupancyGrid, config: PlanConfig) -> NavigationMap:
     return navigation_map(grid, clearance, robot_radius_m=config.robot.robot_radius_m)
 
 
-def plan_from_args(args: argparse.Namespace, grid: OccupancyGrid) -> PlanOutcome:
-    """Run the query the planner flags describe; validation errors propagate."""
+def plan_from_args(
+    args: argparse.Namespace, grid: OccupancyGrid, resolution_source: str = ""
+) -> PlanOutcome:
+    """Run the query the planner flags describe; validation errors propagate.
+
+    ``resolution_source`` says where the map's resolution came from (for the output).
+    """
     config = plan_config(args)
     start = to_cell(grid, args.start, args.world, "start")
     goal = to_cell(grid, args.goal, args.world, "goal")
@@ -197,8 +202,7 @@ def plan_from_args(args: argparse.Namespace, grid: OccupancyGrid) -> PlanOutcome
             f"{exc}; the robot does not fit there (--robot-radius 0 --safety-margin 0 plans "
             "for a point, --border open treats the map edge as open space)"
         ) from None
-    return PlanOutcome(nav, config, start, goal, result,
-                       getattr(args, "resolution_source", ""))  # fmt: skip
+    return PlanOutcome(nav, config, start, goal, result, resolution_source)
 
 
 def outcome_json(o: PlanOutcome) -> dict[str, Any]:
@@ -276,9 +280,9 @@ def _floor_text(nav: NavigationMap) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    grid, args.resolution_source = load_map_of(args)
+    grid, source = load_map_of(args)
     output_file("--plot", args.plot)
-    outcome = plan_from_args(args, grid)
+    outcome = plan_from_args(args, grid, source)
     if args.json:
         print_json(outcome_json(outcome))
     else:

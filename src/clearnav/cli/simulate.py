@@ -95,10 +95,11 @@ def run(args: argparse.Namespace) -> int:
     if len(args.start) not in (2, 3):
         raise UsageError(f"--start takes X Y or X Y YAW, got {len(args.start)} numbers")
     _check_outputs(args)
-    grid, args.resolution_source = load_map_of(args)
+    grid, source = load_map_of(args)
     sim_params = resolve(args, SimParams)
     controller_name = resolve(args, ControllerChoice).controller
-    planned = plan_from_args(argparse.Namespace(**{**vars(args), "start": args.start[:2]}), grid)
+    planned = plan_from_args(argparse.Namespace(**{**vars(args), "start": args.start[:2]}), grid,
+                             source)  # fmt: skip
     nav = planned.nav
     robot = planned.config.robot
     result: SimResult | None = None
