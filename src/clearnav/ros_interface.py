@@ -50,6 +50,7 @@ from clearnav.control.registry import CONTROLLER_FLAGS, ControllerChoice
 from clearnav.grid.navmap import ClearanceParams
 from clearnav.params import ParamSpec, check, param, specs
 from clearnav.planning.params import PenaltyParams, SearchParams
+from clearnav.planning.smoothing import SmoothingParams
 from clearnav.robot.params import DiffDriveLimits, RobotParams
 from clearnav.sim.run import SimParams
 
@@ -244,6 +245,7 @@ PLANNER = NodeInterface(
     (
         ParamGroup(SearchParams),
         ParamGroup(PenaltyParams),
+        ParamGroup(SmoothingParams),
         ParamGroup(ClearanceParams),
         _ROBOT_RADIUS,
     ),

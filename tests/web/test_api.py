@@ -135,7 +135,7 @@ def test_clearance_heat_map_same_size_blocked_black(client: TestClient) -> None:
 # -- schema -------------------------------------------------------------------------
 def test_schema_is_generated_from_the_parameter_classes_and_registries(client: TestClient) -> None:
     s = client.get("/api/schema").json()
-    assert set(s["groups"]) == {"search", "penalty", "clearance", "robot", "metrics",
+    assert set(s["groups"]) == {"search", "penalty", "smoothing", "clearance", "robot", "metrics",
                                 "controller", "simulation"}  # fmt: skip
     for group, cls in GROUPS.items():
         assert [p["name"] for p in s["groups"][group]] == [p.public for p in specs(cls)]

@@ -32,6 +32,20 @@ clearnav_planner:
     cost_scaling_factor: 3.0
     # --penalty inflation: Smac 2D's cost_travel_multiplier, a step costs length × (1 + C·cost/252) (Smac 2D's default 2.0; 0 gives A*) (in [0, 1e+06]); default: 2
     cost_travel_multiplier: 2.0
+    # smooth the grid path, keeping the clearance floor along every segment: shortcut (any-angle line-of-sight) or elastic (Nav2 Simple Smoother-like, with a clearance term); clearance-seeking planners also keep the path's minimum clearance; default: none
+    smooth: none
+    # elastic: pull of each point back to its grid cell (Nav2 Simple Smoother's w_data) (in [0, 1]); default: 0.2
+    smooth_w_data: 0.2
+    # elastic: pull of each point to the middle of its neighbours (Nav2's w_smooth; above 0.5 the sweep overshoots) (in [0, 0.5]); default: 0.3
+    smooth_w_smooth: 0.3
+    # elastic: push back up the clearance gradient where a point has come closer to obstacles than its grid cell (in [0, 1]); default: 0.2
+    smooth_w_clearance: 0.2
+    # elastic: rounds re-run with the last result as the data the points are pulled to (Nav2 Simple Smoother's refinement_num) (in [0, 100]); default: 2
+    smooth_refinements: 2
+    # elastic: most sweeps over the path (Nav2's max_its) (in [1, 1e+06]); default: 1000
+    smooth_max_iterations: 1000
+    # elastic: straighten turns tighter than this where the floor allows (Nav2 Constrained Smoother's minimum_turning_radius; 0 for a diff-drive robot) [m] (in [0, 1000]); default: 0
+    min_turning_radius: 0.0
     # clearance metric: exact Euclidean, or the paper's Manhattan BFS, or chessboard; default: euclidean
     clearance: euclidean
     # unknown cells are obstacles (safe) or free (the paper); default: obstacle

@@ -52,6 +52,13 @@ from clearnav.planning import (
     warm_up,
 )
 from clearnav.planning.search import CancelEvent
+from clearnav.planning.smoothing import (
+    PathShape,
+    SmoothedPath,
+    SmoothingParams,
+    seeks_clearance,
+    smooth_path,
+)
 from clearnav.robot.params import DiffDriveLimits, RobotParams
 
 # The parameter objects a planning command reads, in the order of its --help.
@@ -69,6 +76,7 @@ def add_planner_options(p: argparse.ArgumentParser, *, robot: bool = True) -> No
     add_schema_flags(p, (ClearanceParams,), title="clearance model")
     if robot:
         add_schema_flags(p, (RobotParams,), title="robot", skip=LIMIT_NAMES)
+    add_schema_flags(p, (SmoothingParams,), title="smoothing")
     add_schema_flags(p, (MetricsParams,), title="path metrics")
 
 
@@ -110,6 +118,7 @@ class PlanConfig:
     clearance: ClearanceParams
     robot: RobotParams
     metrics: MetricsParams = field(default_factory=MetricsParams)
+    smoothing: SmoothingParams = field(default_factory=SmoothingParams)
 
 
 @dataclass(frozen=True)
@@ -122,6 +131,7 @@ class PlanOutcome:
     goal: tuple[int, int]
     result: PlanResult
     resolution_source: str = ""
+    smoothed: SmoothedPath | None = None
 
     @property
     def grid(self) -> OccupancyGrid:
@@ -168,6 +178,8 @@ _SEED_FIXED = {"penalty": "priority", "clearance": "manhattan", "unknown": "free
 
 # The flags only --penalty inflation reads.
 _INFLATION = ("inflation_radius", "cost_scaling_factor", "cost_travel_multiplier")
+# The flags only --smooth elastic reads.
+_ELASTIC = tuple(s.public for s in specs(SmoothingParams) if s.public != "smooth")
 
 
 def plan_config(args: argparse.Namespace) -> PlanConfig:
@@ -216,8 +228,13 @@ def plan_config(args: argparse.Namespace) -> PlanConfig:
     else:
         clearance = resolve(args, ClearanceParams)
         penalty = resolve(args, PenaltyParams)
+    smoothing = resolve(args, SmoothingParams)
+    if smoothing.smooth != "elastic":
+        stray = [f"--{n.replace('_', '-')}" for n in _ELASTIC if n in given]
+        if stray:
+            raise UsageError(f"{', '.join(stray)} applies to --smooth elastic only")
     return PlanConfig(search, penalty, clearance, resolve(args, RobotParams),
-                      resolve(args, MetricsParams))  # fmt: skip
+                      resolve(args, MetricsParams), smoothing)  # fmt: skip
 
 
 def build_navmap(
@@ -261,6 +278,11 @@ def plan_from_args(
             result = plan(nav, start, goal, search=config.search, penalty=config.penalty,
                           progress=stage_callback(lines, "search", "expansions"),
                           cancel=cancel)  # fmt: skip
+            smoothed = None
+            if result.found and config.smoothing.smooth != "none":
+                with lines.waiting(f"smoothing ({config.smoothing.smooth})"):
+                    smoothed = smooth_path(result, nav, config.smoothing,
+                                           keep_min_clearance=seeks_clearance(config.search, config.penalty))  # fmt: skip
     except RequestError as exc:
         message = _with_world(str(exc), args) if args.world else str(exc)
         if not isinstance(exc, InsufficientClearanceError) or nav.floor_to != "edges":
@@ -269,7 +291,7 @@ def plan_from_args(
             f"{message}; the robot does not fit there (--robot-radius 0 --safety-margin 0 plans "
             "for a point, --border open treats the map edge as open space)"
         ) from None
-    return PlanOutcome(nav, config, start, goal, result, resolution_source)
+    return PlanOutcome(nav, config, start, goal, result, resolution_source, smoothed)
 
 
 def _with_world(message: str, args: argparse.Namespace) -> str:
@@ -333,6 +355,8 @@ def outcome_json(o: PlanOutcome) -> dict[str, Any]:
         "mean_clearance_m": m.mean_clearance_m,
         "safe_pct": m.safe_pct,
         "safe_rule": m.safe_rule,
+        "smooth": o.config.smoothing.smooth,
+        **_smoothed_json(o.smoothed),
         "map": {
             "name": o.grid.name,
             "width": o.grid.width,
@@ -342,6 +366,57 @@ def outcome_json(o: PlanOutcome) -> dict[str, Any]:
             "origin_m": [o.grid.origin_x_m, o.grid.origin_y_m],
         },
     }
+
+
+def _shape_json(s: PathShape) -> dict[str, float]:
+    return {
+        "length_m": s.length_m,
+        "min_clearance_m": s.min_clearance_m,
+        "mean_clearance_m": s.mean_clearance_m,
+        "max_curvature_per_m": s.max_curvature_per_m,
+        "mean_curvature_per_m": s.mean_curvature_per_m,
+        "max_heading_change_rad": s.max_heading_change_rad,
+        "total_heading_change_rad": s.total_heading_change_rad,
+    }
+
+
+def _smoothed_json(s: SmoothedPath | None) -> dict[str, Any]:
+    """The smoothed path and its figures beside the grid path's, measured alike."""
+    if s is None:
+        return {}
+    return {
+        "smoothed": {
+            "path_world": [[round(x, 6), round(y, 6)] for x, y in s.path_world_m.tolist()],
+            **_shape_json(s.shape),
+            "floor_m": s.floor_m,
+            "measured_to": "obstacle edges" if s.floor_to == "edges" else "obstacle centres",
+            "sweeps": s.sweeps,
+            "curvature_limit_met": s.curvature_limit_met,
+            "time_ms": s.time_ms,
+            "note": s.note,
+            "grid": _shape_json(s.grid_shape),
+        }
+    }
+
+
+def _smoothed_text(s: SmoothedPath) -> list[str]:
+    a, g = s.shape, s.grid_shape
+    limit = {None: "", True: "; turning limit met", False: "; turning limit NOT met where the "
+             "floor allows no wider turn"}[s.curvature_limit_met]  # fmt: skip
+    lines = [
+        f"  smoothed ({s.mode}, {len(s.path_world_m)} points, keeps >= {s.floor_m:.3f} m along "
+        f"every segment{limit}): length {a.length_m:.2f} m (grid {g.length_m:.2f} m)",
+        f"    exact clearance to obstacle {'edges' if s.floor_to == 'edges' else 'centres'}: min "
+        f"{a.min_clearance_m:.3f} m (grid {g.min_clearance_m:.3f}), mean {a.mean_clearance_m:.3f} "
+        f"m (grid {g.mean_clearance_m:.3f})",
+        f"    curvature max {a.max_curvature_per_m:.2f} /m, mean {a.mean_curvature_per_m:.2f} /m "
+        f"(grid {g.max_curvature_per_m:.2f}, {g.mean_curvature_per_m:.2f}); heading change total "
+        f"{a.total_heading_change_rad:.2f} rad, largest {a.max_heading_change_rad:.2f} rad (grid "
+        f"{g.total_heading_change_rad:.2f}, {g.max_heading_change_rad:.2f})",
+    ]
+    if s.note:
+        lines.append(f"    note: {s.note}")
+    return lines
 
 
 def outcome_text(o: PlanOutcome) -> str:
@@ -364,6 +439,8 @@ def outcome_text(o: PlanOutcome) -> str:
             f"{m.mean_clearance_m:.3f} m ({m.mean_clearance:.2f} cells)",
             f"  safe {m.safe_pct:.1f}% of path cells: {m.safe_rule}",
         ]
+        if o.smoothed is not None:
+            lines += _smoothed_text(o.smoothed)
     lines.append(
         f"  {r.expansions} expansions, search {r.time_ms:.3f} ms, "
         f"distance maps {o.nav.build_ms:.3f} ms"
@@ -418,5 +495,8 @@ def run(args: argparse.Namespace) -> int:
             args.plot,
             start_cell=outcome.start,
             goal_cell=outcome.goal,
+            smoothed=None
+            if outcome.smoothed is None
+            else {f"smoothed ({outcome.smoothed.mode})": outcome.smoothed.path_world_m},
         )
     return EXIT_OK if outcome.result.found else EXIT_NO_PATH

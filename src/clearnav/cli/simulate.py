@@ -125,6 +125,12 @@ def _start_yaw(args: argparse.Namespace, path: np.ndarray) -> float:
     return 0.0
 
 
+def followed_path(planned: PlanOutcome) -> np.ndarray:
+    """The path the robot follows: the smoothed one with --smooth (it keeps the same floor)."""
+    smoothed = planned.smoothed
+    return planned.result.path_world_m if smoothed is None else smoothed.path_world_m
+
+
 def _start_point(args: argparse.Namespace, path: np.ndarray) -> tuple[float, float]:
     if args.world:
         return float(args.start[0]), float(args.start[1])
@@ -145,7 +151,7 @@ def run(args: argparse.Namespace) -> int:
         robot = planned.config.robot
         result: SimResult | None = None
         if planned.result.found:
-            path = planned.result.path_world_m
+            path = followed_path(planned)
             x_m, y_m = _start_point(args, path)
             start = RobotState(x_m=x_m, y_m=y_m, yaw_rad=_start_yaw(args, path))
             controller = make_controller(controller_name, world=nav, **controller_params)
@@ -172,6 +178,7 @@ def _report(
         "robot_radius_m": planned.nav.robot_radius_m,
         "footprint": p.footprint,
         "dt_s": p.dt_s,
+        "followed": "grid" if planned.smoothed is None else f"smoothed ({planned.smoothed.mode})",
         "plan": plan,
     }
     if result is None:
@@ -188,7 +195,8 @@ def _report(
 def _text(r: dict[str, Any]) -> str:
     plan = r["plan"]
     lines = [
-        f"{r['controller']} following {plan['planner']} on {plan['map']['name'] or 'map'}: "
+        f"{r['controller']} following {plan['planner']}"
+        + ("" if r["followed"] == "grid" else f" {r['followed']}") + f" on {plan['map']['name'] or 'map'}: "
         f"{r['outcome']}" + (f" (goal tolerance {r['goal_tolerance_m']:g} m)"
                              if "goal_tolerance_m" in r else ""),
         f"  plan: {plan['status']}, {plan['length_m']:.2f} m" if plan["status"] == "found" else

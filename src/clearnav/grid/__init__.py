@@ -15,6 +15,7 @@ from clearnav.grid.clearance import (
     euclidean_distance_transform,
 )
 from clearnav.grid.components import label_components
+from clearnav.grid.continuous import ClearanceField, MeasureTo
 from clearnav.grid.navmap import (
     BORDER_POLICIES,
     BorderPolicy,
@@ -29,8 +30,10 @@ __all__ = [
     "METRICS",
     "UNKNOWN_POLICIES",
     "BorderPolicy",
+    "ClearanceField",
     "ClearanceMap",
     "ClearanceParams",
+    "MeasureTo",
     "Metric",
     "NavigationMap",
     "OccupancyGrid",

@@ -45,8 +45,8 @@ _HALF_DIAG = 0.7071067811865476
 
 @njit(cache=True, nogil=True)
 def _nearest_centre(px: float, py: float, w: int, h: int) -> tuple[int, int]:
-    cx = min(max(int(math.floor(px + 0.5)), 0), w - 1)
-    cy = min(max(int(math.floor(py + 0.5)), 0), h - 1)
+    cx = min(max(math.floor(px + 0.5), 0), w - 1)
+    cy = min(max(math.floor(py + 0.5), 0), h - 1)
     return cx, cy
 
 
@@ -131,10 +131,10 @@ def _window_min(
     w = blocked_pad.shape[1] - 2
     mx = 0.5 * (ax + bx)
     my = 0.5 * (ay + by)
-    i0 = max(int(math.floor(mx - reach)), -1)
-    i1 = min(int(math.ceil(mx + reach)), w)
-    j0 = max(int(math.floor(my - reach)), -1)
-    j1 = min(int(math.ceil(my + reach)), h)
+    i0 = max(math.floor(mx - reach), -1)
+    i1 = min(math.ceil(mx + reach), w)
+    j0 = max(math.floor(my - reach), -1)
+    j1 = min(math.ceil(my + reach), h)
     for j in range(j0, j1 + 1):
         for i in range(i0, i1 + 1):
             if not blocked_pad[j + 1, i + 1]:
@@ -184,10 +184,10 @@ def point_direction(
         return min(below, np.inf), 0.0, 0.0
     best = min(base + math.hypot(px - cx, py - cy), below)
     reach = best + _HALF_DIAG
-    i0 = max(int(math.floor(px - reach)), -1)
-    i1 = min(int(math.ceil(px + reach)), w)
-    j0 = max(int(math.floor(py - reach)), -1)
-    j1 = min(int(math.ceil(py + reach)), h)
+    i0 = max(math.floor(px - reach), -1)
+    i1 = min(math.ceil(px + reach), w)
+    j0 = max(math.floor(py - reach), -1)
+    j1 = min(math.ceil(py + reach), h)
     qx = px
     qy = py
     found = False
@@ -216,14 +216,14 @@ def point_direction(
 def _lower(px: float, py: float, centre_value: NDArray[np.float64]) -> float:
     h, w = centre_value.shape
     cx, cy = _nearest_centre(px, py, w, h)
-    return centre_value[cy, cx] - math.hypot(px - cx, py - cy)
+    return float(centre_value[cy, cx]) - math.hypot(px - cx, py - cy)
 
 
 @njit(cache=True, nogil=True)
 def _upper(px: float, py: float, centre_value: NDArray[np.float64]) -> float:
     h, w = centre_value.shape
     cx, cy = _nearest_centre(px, py, w, h)
-    return centre_value[cy, cx] + math.hypot(px - cx, py - cy)
+    return float(centre_value[cy, cx]) + math.hypot(px - cx, py - cy)
 
 
 @njit(cache=True, nogil=True)
@@ -248,7 +248,7 @@ def segment_min(
     if not (_inside(ax, ay, w, h) and _inside(bx, by, w, h)):
         return -1.0
     length = math.hypot(bx - ax, by - ay)
-    n = max(1, int(math.ceil(length / _PIECE)))
+    n = max(1, math.ceil(length / _PIECE))
     step_x = (bx - ax) / n
     step_y = (by - ay) / n
     piece = length / n
@@ -296,10 +296,10 @@ def polyline_mean(
     total = 0.0
     length = 0.0
     for s in range(n - 1):
-        l = math.hypot(xs[s + 1] - xs[s], ys[s + 1] - ys[s])
-        if l == 0.0:
+        seg = math.hypot(xs[s + 1] - xs[s], ys[s + 1] - ys[s])
+        if seg == 0.0:
             continue
-        m = max(1, int(math.ceil(l / spacing)))
+        m = max(1, math.ceil(seg / spacing))
         prev = point_value(xs[s], ys[s], blocked_pad, centre_value, edges, np.inf)
         acc = 0.0
         for k in range(1, m + 1):
@@ -308,8 +308,8 @@ def polyline_mean(
                             blocked_pad, centre_value, edges, np.inf)  # fmt: skip
             acc += 0.5 * (prev + v)
             prev = v
-        total += acc * l / m
-        length += l
+        total += acc * seg / m
+        length += seg
     if length == 0.0:
         return point_value(xs[0], ys[0], blocked_pad, centre_value, edges, np.inf), 0.0
     return total / length, length

@@ -123,7 +123,8 @@ class ClearanceField:
 
     def segment_min(self, a_m: ArrayLike, b_m: ArrayLike) -> float:
         """Exact least clearance over every point of the segment from ``a_m`` to ``b_m``, metres."""
-        (ax, ay), (bx, by) = self.to_cells([a_m, b_m])
+        ends = np.vstack([np.asarray(a_m, dtype=np.float64), np.asarray(b_m, dtype=np.float64)])
+        (ax, ay), (bx, by) = self.to_cells(ends)
         value = _k.segment_min(ax, ay, bx, by, self._pad, self._value, self._edges, math.inf,
                                -math.inf)  # fmt: skip
         return self._metres(value, "segment")

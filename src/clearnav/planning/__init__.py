@@ -35,6 +35,16 @@ from clearnav.planning.search import (
     warm_up,
 )
 from clearnav.planning.seed import seed_clearance_astar, seed_clearance_map
+from clearnav.planning.smoothing import (
+    SMOOTH_MODES,
+    PathShape,
+    SmoothedPath,
+    SmoothingParams,
+    SmoothMode,
+    path_shape,
+    seeks_clearance,
+    smooth_path,
+)
 
 __all__ = [
     "CONNECTIVITIES",
@@ -43,11 +53,13 @@ __all__ = [
     "PENALTY_MODES",
     "PLANNERS",
     "PLANNER_NAMES",
+    "SMOOTH_MODES",
     "Connectivity",
     "GridPlanner",
     "HeuristicName",
     "MetricsParams",
     "PathMetrics",
+    "PathShape",
     "PenaltyMode",
     "PenaltyParams",
     "PlanResult",
@@ -55,6 +67,9 @@ __all__ = [
     "PlannerInfo",
     "PlannerName",
     "SearchParams",
+    "SmoothMode",
+    "SmoothedPath",
+    "SmoothingParams",
     "astar",
     "bfs",
     "clearance_astar",
@@ -63,8 +78,11 @@ __all__ = [
     "greedy_best_first",
     "is_admissible",
     "path_metrics",
+    "path_shape",
     "plan",
     "seed_clearance_astar",
     "seed_clearance_map",
+    "seeks_clearance",
+    "smooth_path",
     "warm_up",
 ]

@@ -43,14 +43,15 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from clearnav.errors import ParameterError
-from clearnav.grid.continuous import ClearanceField
+from clearnav.grid.continuous import ClearanceField, MeasureTo
 from clearnav.grid.navmap import NavigationMap
 from clearnav.params import check, param
 from clearnav.planning import _smooth_kernels as _k
+from clearnav.planning.params import PenaltyParams, SearchParams
 from clearnav.planning.result import PlanResult
 
 __all__ = ["SMOOTH_MODES", "PathShape", "SmoothMode", "SmoothedPath", "SmoothingParams",
-           "path_shape", "smooth_path"]  # fmt: skip
+           "path_shape", "seeks_clearance", "smooth_path"]  # fmt: skip
 
 SmoothMode = Literal["none", "shortcut", "elastic"]
 SMOOTH_MODES: tuple[SmoothMode, ...] = ("none", "shortcut", "elastic")
@@ -151,6 +152,8 @@ class SmoothedPath:
     floor_m : float
         The clearance every point of the result keeps: the map's floor, or the grid
         path's own minimum clearance when that was to be kept and is higher.
+    floor_to : {"edges", "centres"}
+        What clearance is measured to (the map's floor measure).
     sweeps : int
         Elastic sweeps done (0 for the other modes).
     curvature_limit_met : bool or None
@@ -166,10 +169,44 @@ class SmoothedPath:
     shape: PathShape
     grid_shape: PathShape
     floor_m: float
+    floor_to: MeasureTo
     sweeps: int
     curvature_limit_met: bool | None
     time_ms: float
     note: str = ""
+
+
+def seeks_clearance(search: SearchParams, penalty: PenaltyParams | None) -> bool:
+    """Whether the planner's cost pushes paths away from obstacles.
+
+    Clearance A* with λ > 0 (path or priority penalty) or with the inflation cost
+    and a travel multiplier > 0: smoothing its paths should keep their minimum
+    clearance (``smooth_path(..., keep_min_clearance=True)``).
+
+    Parameters
+    ----------
+    search : SearchParams
+        The planner.
+    penalty : PenaltyParams or None
+        Its penalty (ignored unless the planner is Clearance A*).
+
+    Returns
+    -------
+    bool
+        True for a clearance-seeking configuration.
+
+    Examples
+    --------
+    >>> seeks_clearance(SearchParams(planner="astar"), PenaltyParams())
+    False
+    >>> seeks_clearance(SearchParams(), PenaltyParams(weight=0.0))
+    False
+    """
+    if search.planner != "clearance-astar" or penalty is None:
+        return False
+    if penalty.penalty == "inflation":
+        return penalty.cost_travel_multiplier > 0.0
+    return penalty.weight > 0.0
 
 
 def path_shape(points_m: ArrayLike, field: ClearanceField) -> PathShape:
@@ -200,7 +237,7 @@ def path_shape(points_m: ArrayLike, field: ClearanceField) -> PathShape:
     res = field.nav.grid.resolution_m
     seg = np.hypot(*np.diff(p, axis=0).T) if len(p) > 1 else np.zeros(0)
     turns = _turns(p)
-    kappa = _k.turning_curvature(*_resample(p, res).T.copy()) / res
+    kappa = _k.turning_curvature(*_resample(p, res).T.copy())  # metres in, 1/m out
     interior = kappa[1:-1]
     return PathShape(
         length_m=float(seg.sum()),
@@ -287,8 +324,7 @@ def smooth_path(
         keep = _k.shortcut(xs, ys, pad, value, edges, floor)
         out = np.column_stack([xs[keep], ys[keep]])
     else:
-        target = np.array([_k.point_value(x, y, pad, value, edges, math.inf)
-                           for x, y in zip(xs, ys, strict=True)])  # fmt: skip
+        target = np.array([field.at(x, y) / res for x, y in grid_m])
         kappa_max = 0.0 if p.min_turning_radius_m == 0.0 else res / p.min_turning_radius_m
         sx, sy = xs, ys
         for _ in range(1 + p.smooth_refinements):
@@ -312,6 +348,7 @@ def smooth_path(
         shape=shape,
         grid_shape=grid_shape,
         floor_m=floor_m,
+        floor_to=field.to,
         sweeps=int(sweeps),
         curvature_limit_met=limit_met,
         time_ms=(time.perf_counter() - t0) * 1e3,
@@ -345,7 +382,7 @@ def _turns(p: NDArray[np.float64]) -> NDArray[np.float64]:
     a, b = d[:-1], d[1:]
     cross = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
     dot = (a * b).sum(axis=1)
-    return np.abs(np.arctan2(cross, dot))
+    return np.asarray(np.abs(np.arctan2(cross, dot)), dtype=np.float64)
 
 
 def _resample(p: NDArray[np.float64], spacing: float) -> NDArray[np.float64]:
@@ -357,6 +394,6 @@ def _resample(p: NDArray[np.float64], spacing: float) -> NDArray[np.float64]:
     total = float(s[-1])
     if total == 0.0:
         return p[:1].copy()
-    n = max(2, int(math.ceil(total / spacing)) + 1)
+    n = max(2, math.ceil(total / spacing) + 1)
     t = np.linspace(0.0, total, n)
     return np.column_stack([np.interp(t, s, p[:, 0]), np.interp(t, s, p[:, 1])])

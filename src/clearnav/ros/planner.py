@@ -22,7 +22,8 @@ that is not width × height) is refused in the log; planning goes on with the
 previous map.
 
 Parameters: :class:`~clearnav.planning.SearchParams`,
-:class:`~clearnav.planning.PenaltyParams`, :class:`~clearnav.grid.ClearanceParams`
+:class:`~clearnav.planning.PenaltyParams`, :class:`~clearnav.planning.SmoothingParams`
+(``smooth``: the published path is the smoothed one), :class:`~clearnav.grid.ClearanceParams`
 and ``robot_radius`` (:mod:`clearnav.ros_interface`); an update takes effect at
 the next plan.
 """
@@ -42,12 +43,14 @@ from numpy.typing import NDArray
 from rclpy.node import Node
 
 from clearnav.errors import ClearnavError
+from clearnav.grid.continuous import ClearanceField
 from clearnav.grid.navmap import ClearanceParams, NavigationMap, navigation_map
 from clearnav.grid.occupancy import OccupancyGrid
 from clearnav.messages import clearance_to_msg, msg_to_grid, path_to_msg, pose_to_xy_yaw
 from clearnav.planning.params import PenaltyParams, SearchParams
 from clearnav.planning.registry import GridPlanner, plan
 from clearnav.planning.result import PlanResult
+from clearnav.planning.smoothing import SmoothingParams, seeks_clearance, smooth_path
 from clearnav.robot.params import RobotParams
 from clearnav.ros._node import message_types, now_ns, run_node
 from clearnav.ros.params import NodeParameters
@@ -73,6 +76,7 @@ class Planner(Node):
         self._params = NodeParameters(self, PLANNER, on_change=self._params_changed)
         self.grid: OccupancyGrid | None = None
         self._nav: NavigationMap | None = None
+        self._field: ClearanceField | None = None  # the smoother's, for self._nav
         self._planner: GridPlanner | None = None
         self._planner_key: tuple[object, ...] | None = None
         self._start: tuple[float, float] | None = None
@@ -203,7 +207,15 @@ class Planner(Node):
             raise PlanRefusedError(
                 f"the search ended with {result.status.value} after {result.expansions} expansions"
             )
-        return result.path_world_m
+        smoothing = self._params.get(SmoothingParams)
+        if smoothing.smooth == "none":
+            return result.path_world_m
+        nav = self.navigation_map()
+        if self._field is None or self._field.nav is not nav:
+            self._field = ClearanceField(nav)
+        seeks = seeks_clearance(self._params.get(SearchParams), self._params.get(PenaltyParams))
+        smoothed = smooth_path(result, nav, smoothing, keep_min_clearance=seeks, field=self._field)
+        return smoothed.path_world_m
 
     def _replan(self, why: str) -> None:
         if self._goal is None or self.grid is None:

@@ -7,6 +7,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from clearnav.errors import ClearnavError, ParameterError
 from clearnav.grid.clearance import ClearanceMap
@@ -197,6 +198,7 @@ def plot_plan(
     title: str = "",
     start_cell: tuple[int, int] | None = None,
     goal_cell: tuple[int, int] | None = None,
+    smoothed: Mapping[str, ArrayLike] | None = None,
     dpi: int = 150,
 ) -> Path:
     """Write a PNG of the map, its clearance heat map (m) and the labelled paths.
@@ -225,6 +227,9 @@ def plot_plan(
     start_cell, goal_cell : (int, int), optional
         Cells ``(x, y)`` to mark (with the robot's disc); None leaves them
         unmarked.
+    smoothed : mapping of str to (N, 2) float array, optional
+        Label → a smoothed polyline in metres, drawn over the grid paths in the
+        next colours, solid, labelled with its length.
     dpi : int, default 150
         Resolution, dots per inch; the figure is 8 inches wide.
 
@@ -272,6 +277,14 @@ def plot_plan(
             # A dark outline keeps light colours visible on the heat map and legend.
             path_effects=[patheffects.withStroke(linewidth=4.0, foreground="#202020")],
         )
+    lines = {label: np.asarray(pts, dtype=np.float64).reshape(-1, 2)
+             for label, pts in (smoothed or {}).items()}  # fmt: skip
+    for j, (label, pts) in enumerate(lines.items(), start=len(paths)):
+        length = float(np.hypot(*np.diff(pts, axis=0).T).sum()) if len(pts) > 1 else 0.0
+        # Thinner than the grid paths, so the one it smooths shows beside and under it.
+        ax.plot(pts[:, 0], pts[:, 1], color=PATH_COLOURS[j % len(PATH_COLOURS)], linewidth=1.4,
+                label=f"{label}: {length:.2f} m", zorder=3 + j,
+                path_effects=[patheffects.withStroke(linewidth=2.8, foreground="#202020")])  # fmt: skip
     robot = mark_ends(
         ax,
         None if start_cell is None else grid.cell_to_world(*start_cell),
@@ -280,9 +293,9 @@ def plot_plan(
     )
     # SLAM maps are mostly unknown: show the known part (and every path).
     x0, x1, y0, y1 = known_view(grid)
-    for result in paths.values():
-        if result.found:
-            pts = result.path_world_m
+    drawn = [r.path_world_m for r in paths.values() if r.found] + list(lines.values())
+    for pts in drawn:
+        if len(pts):
             x0, x1 = min(x0, float(pts[:, 0].min())), max(x1, float(pts[:, 0].max()))
             y0, y1 = min(y0, float(pts[:, 1].min())), max(y1, float(pts[:, 1].max()))
     ax.set_xlim(max(x0, extent[0]), min(x1, extent[1]))

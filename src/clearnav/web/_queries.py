@@ -185,7 +185,7 @@ def _simulate(q: Query) -> tuple[dict[str, Any], SimResult | None, PlanOutcome]:
                       q.entry.grid, q.entry.resolution_source, None, q.cancel)  # fmt: skip
     result = None
     if planned.result.found:
-        path = planned.result.path_world_m
+        path = simulate_cmd.followed_path(planned)
         x_m, y_m = simulate_cmd._start_point(args, path)
         yaw = simulate_cmd._start_yaw(args, path)
         start = RobotState(x_m=x_m, y_m=y_m, yaw_rad=yaw)

@@ -13,7 +13,7 @@ from clearnav.cli._common import json_safe
 from clearnav.control import CONTROLLER_FLAGS, ControllerChoice
 from clearnav.grid.navmap import ClearanceParams
 from clearnav.params import ParamSpec, specs
-from clearnav.planning import PLANNERS, MetricsParams, PenaltyParams, SearchParams
+from clearnav.planning import PLANNERS, MetricsParams, PenaltyParams, SearchParams, SmoothingParams
 from clearnav.robot.params import RobotParams
 from clearnav.sim import SimParams
 from clearnav.web._queries import schema_names
@@ -23,6 +23,7 @@ __all__ = ["GROUPS", "schema"]
 GROUPS: dict[str, type] = {
     "search": SearchParams,
     "penalty": PenaltyParams,
+    "smoothing": SmoothingParams,
     "clearance": ClearanceParams,
     "robot": RobotParams,
     "metrics": MetricsParams,

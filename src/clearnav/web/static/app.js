@@ -11,7 +11,7 @@
   const SIM_SPEEDUP = 8; // simulated seconds per second of animation
   // The card shows these first, in this order; the rest of the schema's planning parameters go under
   // "More parameters". Which parameters exist, their ranges, defaults and help come from /api/schema.
-  const PRIMARY = ["planner", "lambda", "robot_radius", "d_min", "penalty", "clearance"];
+  const PRIMARY = ["planner", "lambda", "robot_radius", "d_min", "penalty", "clearance", "smooth"];
   // Schema groups that belong to the simulator, not to a plan.
   const SIM_GROUP = /controller|simulat|sim\b|follow/i;
 
@@ -308,7 +308,16 @@
     ctx.strokeRect(x0, y0, w, h);
     drawGrid(e);
     for (const card of state.cards) {
-      if (card.result && card.result.path_world) drawPath(card.result.path_world, card.colour, 3);
+      if (!card.result) continue;
+      if (card.result.smoothed) {
+        // The grid path thin and faint underneath, the smoothed one (what a robot follows) on top.
+        ctx.globalAlpha = 0.45;
+        drawPath(card.result.path_world, card.colour, 2);
+        ctx.globalAlpha = 1;
+        drawPath(card.result.smoothed.path_world, card.colour, 3);
+      } else if (card.result.path_world) {
+        drawPath(card.result.path_world, card.colour, 3);
+      }
     }
     drawRobot();
     if (state.start) drawPose(state.start, "S");
@@ -407,7 +416,7 @@
 
   function labelText(spec) {
     const names = { lambda: "λ (clearance weight)", robot_radius: "robot radius", d_min: "d_min (clearance floor)",
-      penalty: "penalty", clearance: "clearance metric", planner: "planner" };
+      penalty: "penalty", clearance: "clearance metric", planner: "planner", smooth: "smoothing" };
     const base = names[spec.name] || spec.name.replace(/_/g, " ");
     return spec.unit ? `${base} (${spec.unit})` : base;
   }
