@@ -37,7 +37,7 @@ BENCH = {
     "sample_pairs", "scenario_table", "time_repeated",
 }  # fmt: skip
 VIZ = {
-    "PATH_COLOURS", "animate_run", "plot_movingai_summary", "plot_plan", "plot_run",
+    "PATH_COLOURS", "animate_run", "plot_movingai_summary", "plot_pareto", "plot_plan", "plot_run",
     "plot_runs", "plot_tradeoff",
 }  # fmt: skip
 

@@ -33,7 +33,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-__all__ = ["point_direction", "point_value", "polyline_mean", "segment_min"]
+__all__ = ["point_direction", "point_value", "polyline_samples", "segment_min"]
 
 # Length of the pieces a segment is cut into, cells: short enough that a piece's
 # Lipschitz bound is close to its exact minimum, so few pieces need exact work.
@@ -161,7 +161,10 @@ def point_value(
     base = centre_value[cy, cx]
     if base == np.inf:
         return min(below, np.inf)
-    best = min(base + math.hypot(px - cx, py - cy), below)
+    off = math.hypot(px - cx, py - cy)
+    if base - off >= below:  # the Lipschitz bound already clears it
+        return below
+    best = min(base + off, below)
     return _window_min(px, py, px, py, best + _HALF_DIAG, best, blocked_pad, edges)
 
 
@@ -277,39 +280,47 @@ def segment_min(
 
 
 @njit(cache=True, nogil=True)
-def polyline_mean(
+def polyline_samples(
     xs: NDArray[np.float64],
     ys: NDArray[np.float64],
     blocked_pad: NDArray[np.bool_],
     centre_value: NDArray[np.float64],
     edges: bool,
     spacing: float,
-) -> tuple[float, float]:
-    """Arc-length mean of the exact value along a polyline, and its length (cells).
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Exact values at evenly spaced points of a polyline, with trapezoid arc-length weights.
 
-    Each segment is sampled at ``ceil(l / spacing) + 1`` evenly spaced points and
-    integrated by the trapezoid rule; a single point's mean is its value.
+    Each segment of length l is sampled at ``ceil(l / spacing) + 1`` evenly spaced
+    points (shared ends counted once); ``sum(values · weights) / sum(weights)`` is
+    the trapezoid-rule mean over arc length. A polyline of zero length gives its
+    first point with weight 1.
     """
     n = xs.shape[0]
-    if n == 1:
-        return point_value(xs[0], ys[0], blocked_pad, centre_value, edges, np.inf), 0.0
-    total = 0.0
-    length = 0.0
+    counts = np.zeros(n, dtype=np.int64)
+    total = 1
     for s in range(n - 1):
         seg = math.hypot(xs[s + 1] - xs[s], ys[s + 1] - ys[s])
-        if seg == 0.0:
+        if seg > 0.0:
+            counts[s] = max(1, math.ceil(seg / spacing))
+            total += counts[s]
+    values = np.empty(total)
+    weights = np.zeros(total)
+    values[0] = point_value(xs[0], ys[0], blocked_pad, centre_value, edges, np.inf)
+    k = 0
+    for s in range(n - 1):
+        m = counts[s]
+        if m == 0:
             continue
-        m = max(1, math.ceil(seg / spacing))
-        prev = point_value(xs[s], ys[s], blocked_pad, centre_value, edges, np.inf)
-        acc = 0.0
-        for k in range(1, m + 1):
-            t = k / m
-            v = point_value(xs[s] + t * (xs[s + 1] - xs[s]), ys[s] + t * (ys[s + 1] - ys[s]),
-                            blocked_pad, centre_value, edges, np.inf)  # fmt: skip
-            acc += 0.5 * (prev + v)
-            prev = v
-        total += acc * seg / m
-        length += seg
-    if length == 0.0:
-        return point_value(xs[0], ys[0], blocked_pad, centre_value, edges, np.inf), 0.0
-    return total / length, length
+        seg = math.hypot(xs[s + 1] - xs[s], ys[s + 1] - ys[s])
+        h = seg / m
+        for q in range(1, m + 1):
+            t = q / m
+            values[k + 1] = point_value(xs[s] + t * (xs[s + 1] - xs[s]),
+                                        ys[s] + t * (ys[s + 1] - ys[s]),
+                                        blocked_pad, centre_value, edges, np.inf)  # fmt: skip
+            weights[k] += 0.5 * h
+            weights[k + 1] += 0.5 * h
+            k += 1
+    if k == 0:
+        weights[0] = 1.0
+    return values, weights

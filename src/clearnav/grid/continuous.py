@@ -147,13 +147,31 @@ class ClearanceField:
         Sampled every ``spacing_m`` (default a quarter cell) with exact values,
         trapezoid rule; a polyline of one point (or of zero length) gives its value.
         """
+        values, weights = self.profile(points_m, spacing_m)
+        return float(np.dot(values, weights) / weights.sum())
+
+    def profile(
+        self, points_m: ArrayLike, spacing_m: float | None = None
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Exact clearance (m) at evenly spaced points of a polyline, and their arc weights (m).
+
+        Each segment is sampled at most ``spacing_m`` apart (default a quarter
+        cell), ends included; the weights are the trapezoid rule's, summing to the
+        polyline's length (1 for a polyline of zero length). Raises ParameterError
+        for a point outside the map.
+        """
         c = self._polyline(points_m)
         spacing = 0.25 if spacing_m is None else spacing_m / self._res
         if not (math.isfinite(spacing) and spacing > 0.0):
             raise ParameterError(f"spacing_m must be a positive number, got {spacing_m!r}")
-        mean, _ = _k.polyline_mean(np.ascontiguousarray(c[:, 0]), np.ascontiguousarray(c[:, 1]),
-                                   self._pad, self._value, self._edges, spacing)  # fmt: skip
-        return self._metres(mean, "polyline")
+        values, weights = _k.polyline_samples(np.ascontiguousarray(c[:, 0]),
+                                              np.ascontiguousarray(c[:, 1]), self._pad,
+                                              self._value, self._edges, spacing)  # fmt: skip
+        if values.min() < 0.0:
+            raise ParameterError("polyline lies outside the map")
+        if len(values) > 1:  # else one point of weight 1
+            weights = weights * self._res
+        return values * self._res, weights
 
     def keeps(self, points_m: ArrayLike, floor_m: float | None = None) -> bool:
         """Whether every point of the polyline keeps at least ``floor_m`` (default :attr:`floor_m`).

@@ -15,14 +15,16 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-from clearnav.grid._segment_kernels import point_direction, point_value, segment_min
+from clearnav.grid._segment_kernels import point_value, segment_min
 
 __all__ = ["elastic", "shortcut"]
 
 # Rounding allowance on the floor, cells: the grid path's cells sit exactly on it.
 _EPS = 1e-9
+# Sweeps without a 1 % drop in the summed moves after which the band has settled.
+_STALL = 20
 # Step halvings tried when a proposed move would break the floor.
-_BACKTRACKS = 4
+_BACKTRACKS = 2
 
 
 @njit(cache=True, nogil=True)
@@ -81,6 +83,33 @@ def shortcut(
         m += 1
         i = good
     return out[:m]
+
+
+@njit(cache=True, nogil=True)
+def _interpolated(px: float, py: float, value: NDArray[np.float64]) -> tuple[float, float, float]:
+    """Bilinear clearance at a point from the exact values at the cell centres, and its gradient.
+
+    Drives the clearance term only (the floor is checked exactly elsewhere); -1
+    where a surrounding centre has no finite value (nothing blocked) or lies off
+    the map.
+    """
+    h, w = value.shape
+    i = math.floor(px)
+    j = math.floor(py)
+    if i < 0 or j < 0 or i + 1 >= w or j + 1 >= h:
+        return -1.0, 0.0, 0.0
+    fx = px - i
+    fy = py - j
+    v00 = value[j, i]
+    v10 = value[j, i + 1]
+    v01 = value[j + 1, i]
+    v11 = value[j + 1, i + 1]
+    if max(v00, v10, v01, v11) == np.inf:
+        return -1.0, 0.0, 0.0
+    v = (v00 * (1 - fx) + v10 * fx) * (1 - fy) + (v01 * (1 - fx) + v11 * fx) * fy
+    gx = (v10 - v00) * (1 - fy) + (v11 - v01) * fy
+    gy = (v01 - v00) * (1 - fx) + (v11 - v10) * fx
+    return v, gx, gy
 
 
 @njit(cache=True, nogil=True)
@@ -154,11 +183,12 @@ def elastic(
 
     Gauss-Seidel sweeps over the interior points: each moves by
     ``w_data·(data - x) + w_smooth·(prev + next - 2x)`` plus, where its clearance has
-    fallen below ``target`` (the clearance of its data point), ``w_clearance·(target
-    - clearance)`` up the clearance gradient. A move that would bring the point or
-    either of its segments below ``floor`` is halved up to four times, then dropped.
-    Sweeps stop when the summed squared moves fall below ``tolerance`` (cells²) or
-    after ``max_iterations``. With ``max_curvature`` > 0, points still turning
+    fallen below ``target`` (the clearance of its grid cell), ``w_clearance·(target
+    - clearance)`` up the clearance gradient (both interpolated bilinearly from the
+    exact values at the cell centres: this term only steers). A move that would bring the point or
+    either of its segments below ``floor`` is halved up to twice, then dropped.
+    Sweeps stop when the summed squared moves fall below ``tolerance`` (cells²),
+    have not shrunk for 20 sweeps, or after ``max_iterations``. With ``max_curvature`` > 0, points still turning
     sharper than it (1/cells) get up to ``max_iterations`` further sweeps of the
     smoothness term alone over their neighbourhood, which straightens them as far
     as the floor allows. Returns the smoothed x, y and the sweeps done.
@@ -169,6 +199,8 @@ def elastic(
     sweeps = 0
     if n < 3:
         return x, y, sweeps
+    best = np.inf
+    stale = 0
     for _ in range(max_iterations):
         sweeps += 1
         change = 0.0
@@ -176,7 +208,7 @@ def elastic(
             gx = w_data * (data_x[i] - x[i]) + w_smooth * (x[i - 1] + x[i + 1] - 2.0 * x[i])
             gy = w_data * (data_y[i] - y[i]) + w_smooth * (y[i - 1] + y[i + 1] - 2.0 * y[i])
             if w_clearance > 0.0:
-                v, dx, dy = point_direction(x[i], y[i], pad, value, edges, target[i])
+                v, dx, dy = _interpolated(x[i], y[i], value)
                 if 0.0 <= v < target[i]:
                     gx += w_clearance * (target[i] - v) * dx
                     gy += w_clearance * (target[i] - v) * dy
@@ -185,6 +217,16 @@ def elastic(
             change += _move(x, y, i, gx, gy, pad, value, edges, floor)
         if change < tolerance:
             break
+        # Where the clearance term meets a ridge of the clearance map, points can
+        # settle into a small cycle instead of a fixed point: stop once the moves
+        # have not shrunk by 1 % in _STALL sweeps.
+        if change < 0.99 * best:
+            best = change
+            stale = 0
+        else:
+            stale += 1
+            if stale >= _STALL:
+                break
     if max_curvature > 0.0:
         for _ in range(max_iterations):
             kappa = turning_curvature(x, y)

@@ -125,6 +125,9 @@ class PathShape:
         straight path or one of fewer than three samples.
     max_heading_change_rad, total_heading_change_rad : float
         Largest turn at a vertex of the polyline, and the sum of all turns.
+    safe_pct : float
+        Share of the arc length (in percent) whose clearance is at least the
+        ``safe_clearance_m`` asked of :func:`path_shape` (``nan`` when none was).
     """
 
     length_m: float
@@ -134,6 +137,7 @@ class PathShape:
     mean_curvature_per_m: float
     max_heading_change_rad: float
     total_heading_change_rad: float
+    safe_pct: float = math.nan
 
 
 @dataclass(frozen=True, eq=False)
@@ -209,7 +213,13 @@ def seeks_clearance(search: SearchParams, penalty: PenaltyParams | None) -> bool
     return penalty.weight > 0.0
 
 
-def path_shape(points_m: ArrayLike, field: ClearanceField) -> PathShape:
+def path_shape(
+    points_m: ArrayLike,
+    field: ClearanceField,
+    *,
+    safe_clearance_m: float | None = None,
+    spacing_m: float | None = None,
+) -> PathShape:
     """Length, exact clearance, curvature and heading changes of an (N, 2) polyline in metres.
 
     Parameters
@@ -218,6 +228,12 @@ def path_shape(points_m: ArrayLike, field: ClearanceField) -> PathShape:
         The path in the map frame, metres (N >= 1).
     field : ClearanceField
         The map's exact clearance.
+    safe_clearance_m : float, optional
+        The clearance a point needs to count as safe for ``safe_pct``, metres (the
+        robot radius + the Safe% margin on the edges measure).
+    spacing_m : float, optional
+        Sample spacing of the mean clearance and Safe%, metres (default a quarter
+        cell).
 
     Returns
     -------
@@ -237,16 +253,22 @@ def path_shape(points_m: ArrayLike, field: ClearanceField) -> PathShape:
     res = field.nav.grid.resolution_m
     seg = np.hypot(*np.diff(p, axis=0).T) if len(p) > 1 else np.zeros(0)
     turns = _turns(p)
+    values, weights = field.profile(p, spacing_m)
+    safe = math.nan
+    if safe_clearance_m is not None:
+        limit = safe_clearance_m - 1e-9
+        safe = 100.0 * float(weights[values >= limit].sum() / weights.sum())
     kappa = _k.turning_curvature(*_resample(p, res).T.copy())  # metres in, 1/m out
     interior = kappa[1:-1]
     return PathShape(
         length_m=float(seg.sum()),
         min_clearance_m=field.polyline_min(p),
-        mean_clearance_m=field.polyline_mean(p),
+        mean_clearance_m=float(np.dot(values, weights) / weights.sum()),
         max_curvature_per_m=float(interior.max()) if interior.size else 0.0,
         mean_curvature_per_m=float(interior.mean()) if interior.size else 0.0,
         max_heading_change_rad=float(turns.max()) if turns.size else 0.0,
         total_heading_change_rad=float(turns.sum()),
+        safe_pct=safe,
     )
 
 
@@ -257,6 +279,9 @@ def smooth_path(
     *,
     keep_min_clearance: bool = False,
     field: ClearanceField | None = None,
+    safe_clearance_m: float | None = None,
+    spacing_m: float | None = None,
+    grid_shape: PathShape | None = None,
 ) -> SmoothedPath:
     """Smooth a grid path so that every point of the result keeps the map's clearance floor.
 
@@ -274,6 +299,12 @@ def smooth_path(
     field : ClearanceField, optional
         The map's exact clearance, when the caller already has one (it is built
         otherwise); its measure must be the map's floor measure.
+    safe_clearance_m, spacing_m : float, optional
+        Passed to :func:`path_shape` for both paths' figures.
+    grid_shape : PathShape, optional
+        The grid path's figures when the caller has measured them already (with
+        the same ``field``, ``safe_clearance_m`` and ``spacing_m``); they are not
+        measured again.
 
     Returns
     -------
@@ -306,7 +337,12 @@ def smooth_path(
     elif field.nav is not nav or field.to != nav.floor_to:
         raise ParameterError("field must be the ClearanceField of this map on its floor measure")
     grid_m = field.to_metres(cells)
-    grid_shape = path_shape(grid_m, field)
+
+    def measure(points: NDArray[np.float64]) -> PathShape:
+        return path_shape(points, field, safe_clearance_m=safe_clearance_m, spacing_m=spacing_m)
+
+    if grid_shape is None:
+        grid_shape = measure(grid_m)
     floor_m = field.floor_m
     if keep_min_clearance:
         floor_m = max(floor_m, grid_shape.min_clearance_m)
@@ -324,7 +360,7 @@ def smooth_path(
         keep = _k.shortcut(xs, ys, pad, value, edges, floor)
         out = np.column_stack([xs[keep], ys[keep]])
     else:
-        target = np.array([field.at(x, y) / res for x, y in grid_m])
+        target = np.ascontiguousarray(value[cells[:, 1], cells[:, 0]])  # exact at centres
         kappa_max = 0.0 if p.min_turning_radius_m == 0.0 else res / p.min_turning_radius_m
         sx, sy = xs, ys
         for _ in range(1 + p.smooth_refinements):
@@ -337,7 +373,7 @@ def smooth_path(
         if kappa_max > 0.0:
             limit_met = bool(_k.turning_curvature(sx, sy).max() <= kappa_max + 1e-12)
     out_m = field.to_metres(out)
-    shape = path_shape(out_m, field) if p.smooth != "none" else grid_shape
+    shape = measure(out_m) if p.smooth != "none" else grid_shape
     if shape.length_m > grid_shape.length_m + 1e-9:
         note = (f"the {p.smooth} path ({shape.length_m:.4g} m) came out longer than the grid "
                 f"path ({grid_shape.length_m:.4g} m); the grid path is returned")  # fmt: skip

@@ -7,7 +7,8 @@
 * :func:`plot_run` and :func:`animate_run` — one simulated run, as a still and as a
   GIF or MP4;
 * :func:`plot_runs` — several runs on one map, e.g. one per controller;
-* :func:`plot_movingai_summary` — search time and expansion rate per MovingAI map.
+* :func:`plot_movingai_summary` — search time and expansion rate per MovingAI map;
+* :func:`plot_pareto` — ``bench pareto``'s fronts of extra length against clearance.
 
 Every figure is drawn on its own Agg canvas, without pyplot: importing or using
 this package leaves matplotlib's global backend and pyplot's figures alone.
@@ -26,6 +27,7 @@ if TYPE_CHECKING:
     from clearnav.viz.animation import animate_run, plot_run
     from clearnav.viz.figures import PATH_COLOURS, plot_plan
     from clearnav.viz.movingai_summary import plot_movingai_summary
+    from clearnav.viz.pareto import plot_pareto
     from clearnav.viz.runs import plot_runs
     from clearnav.viz.tradeoff import plot_tradeoff
 
@@ -33,6 +35,7 @@ __all__ = [
     "PATH_COLOURS",
     "animate_run",
     "plot_movingai_summary",
+    "plot_pareto",
     "plot_plan",
     "plot_run",
     "plot_runs",
@@ -44,6 +47,7 @@ _HOMES = {
     "PATH_COLOURS": "clearnav.viz.figures",
     "animate_run": "clearnav.viz.animation",
     "plot_movingai_summary": "clearnav.viz.movingai_summary",
+    "plot_pareto": "clearnav.viz.pareto",
     "plot_plan": "clearnav.viz.figures",
     "plot_run": "clearnav.viz.animation",
     "plot_runs": "clearnav.viz.runs",
