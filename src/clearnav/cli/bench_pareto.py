@@ -27,6 +27,7 @@ from clearnav.bench.pareto import (
 from clearnav.cli._common import (
     EXIT_OK,
     UsageError,
+    add_map_flags,
     add_quiet_flag,
     plot_dir,
     print_json,
@@ -35,6 +36,7 @@ from clearnav.cli._flags import add_schema_flags, mark_parser, resolve
 from clearnav.cli.plan import LIMIT_NAMES
 from clearnav.errors import ParameterError
 from clearnav.grid.navmap import ClearanceParams
+from clearnav.grid.occupancy import OccupancyGrid
 from clearnav.maps import load_map
 from clearnav.planning import SMOOTH_MODES, MetricsParams
 from clearnav.robot.params import RobotParams
@@ -70,6 +72,7 @@ def register(sub: Any) -> None:
     p.add_argument("--jobs", type=int, default=None, metavar="N",
                    help="maps run in parallel processes (default: one per core, at most one "
                    "per map)")  # fmt: skip
+    add_map_flags(p)
     add_schema_flags(p, (RobotParams,), title="robot", skip=LIMIT_NAMES)
     add_schema_flags(p, (ClearanceParams,), title="clearance model", skip=("d_min",))
     add_schema_flags(p, (MetricsParams,), title="path metrics")
@@ -109,9 +112,18 @@ def config_from_args(args: argparse.Namespace) -> ParetoConfig:
         raise UsageError(str(exc)) from None
 
 
-def _one(spec: str, config: ParetoConfig) -> ParetoReport:
+def _load(spec: str, args: argparse.Namespace) -> OccupancyGrid:
+    """A map with --resolution/--origin, its errors naming the map."""
+    origin = None if args.origin is None else (args.origin[0], args.origin[1])
+    try:
+        return load_map(spec, resolution_m=args.resolution, origin_m=origin)
+    except ParameterError as exc:
+        raise UsageError(f"{spec}: {exc}") from None
+
+
+def _one(grid: OccupancyGrid, config: ParetoConfig) -> ParetoReport:
     """One map's run (in a worker process when --jobs > 1)."""
-    return run_pareto(load_map(spec), config)
+    return run_pareto(grid, config)
 
 
 def _same(a: VariantSummary, b: VariantSummary) -> bool:
@@ -206,26 +218,20 @@ def report_json(r: ParetoReport) -> dict[str, Any]:
 def run(args: argparse.Namespace) -> int:
     config = config_from_args(args)
     folder = plot_dir(args.plot)
-    specs = [str(m) for m in args.maps]
-    for spec in specs:  # fail on a bad map before any work
-        try:
-            load_map(spec)
-        except ParameterError as exc:
-            raise UsageError(f"{spec}: {exc}") from None
-    jobs = args.jobs if args.jobs is not None else min(len(specs), os.cpu_count() or 1)
+    grids = [_load(str(m), args) for m in args.maps]  # a bad map fails before any work
+    jobs = args.jobs if args.jobs is not None else min(len(grids), os.cpu_count() or 1)
     if jobs < 1:
         raise UsageError(f"--jobs must be an integer >= 1, got {jobs}")
     t0 = time.perf_counter()
     reports: list[ParetoReport] = []
-    if jobs == 1 or len(specs) == 1:
-        for spec in specs:
-            grid = load_map(spec)
+    if jobs == 1 or len(grids) == 1:
+        for grid in grids:
             with Progress(f"pareto {grid.name}", "steps", quiet=args.quiet) as progress:
                 reports.append(run_pareto(grid, config, progress=progress))
     else:
         with Progress("pareto maps", "maps", quiet=args.quiet) as progress, \
                 ProcessPoolExecutor(max_workers=jobs) as pool:  # fmt: skip
-            futures = [pool.submit(_one, spec, config) for spec in specs]
+            futures = [pool.submit(_one, grid, config) for grid in grids]
             for k, future in enumerate(futures):
                 reports.append(future.result())
                 progress(k + 1, len(futures))

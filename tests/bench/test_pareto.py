@@ -1,0 +1,155 @@
+"""bench pareto: fronts, bootstrap and verdict logic, and a small run end to end."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from clearnav.bench.pareto import (
+    SHIPPED,
+    ParetoConfig,
+    Variant,
+    VariantSummary,
+    default_variants,
+    leaders,
+    paired_bootstrap,
+    pareto_front,
+    run_pareto,
+)
+from clearnav.cli.main import main
+from clearnav.errors import ParameterError
+from clearnav.grid import OccupancyGrid
+from clearnav.planning import PenaltyParams, SearchParams
+
+
+def test_front_keeps_exactly_the_non_dominated_points() -> None:
+    rng = np.random.default_rng(4)
+    x, y = rng.random(60), rng.random(60)
+    x[5], y[5] = math.nan, 2.0  # a nan point is never on the front
+    front = pareto_front(x, y)
+    assert not front[5]
+    for i in range(60):
+        if i == 5:
+            continue
+        dominated = any(x[j] <= x[i] and y[j] >= y[i] and (x[j] < x[i] or y[j] > y[i])
+                        for j in range(60) if j != 5)  # fmt: skip
+        assert front[i] == (not dominated)
+
+
+def test_paired_bootstrap_covers_a_known_shift_and_not_zero() -> None:
+    rng = np.random.default_rng(1)
+    b = rng.normal(0.5, 0.1, 200)
+    a = b + 0.02 + rng.normal(0.0, 0.005, 200)
+    d, lo, hi = paired_bootstrap(a, b, resamples=2000, seed=3)
+    assert lo < 0.02 < hi and lo > 0.0 and d == pytest.approx(np.mean(a - b))
+    same = paired_bootstrap(b, b)
+    assert same == (0.0, 0.0, 0.0)
+    with pytest.raises(ParameterError):
+        paired_bootstrap([], [])
+
+
+def test_the_sweep_has_every_knob_and_marks_nav2_defaults() -> None:
+    variants = default_variants()
+    assert variants[0].family == "astar" and len(variants) == 1 + 8 + 8 + 64
+    shipped = {v.shipped for v in variants if v.shipped}
+    assert shipped == set(SHIPPED.values())
+    default = PenaltyParams()  # our --penalty inflation defaults are nav2_params.yaml's
+    marked = next(v for v in variants if v.shipped.startswith("nav2_params"))
+    assert marked.penalty is not None
+    assert (marked.penalty.inflation_radius, marked.penalty.cost_scaling_factor,
+            marked.penalty.cost_travel_multiplier) == (default.inflation_radius,
+            default.cost_scaling_factor, default.cost_travel_multiplier)  # fmt: skip
+
+
+def _row(method: str, variant: str, extra: float, mean: float) -> VariantSummary:
+    family, _, smooth = method.partition("+")
+    return VariantSummary(variant, family, smooth or "none", "", variant, extra, mean, mean,  # type: ignore[arg-type]
+                          mean, 50.0, 1.0, 2.0, 1.0)  # fmt: skip
+
+
+def test_leaders_take_each_methods_best_within_the_budget() -> None:
+    rows = [_row("path", "a", 1.0, 0.40), _row("path", "b", 4.0, 0.50), _row("path", "c", 9.0, 0.60),
+            _row("inflation", "d", 4.9, 0.52), _row("inflation", "e", 5.1, 0.70),
+            _row("astar", "A*", 0.0, 0.30)]  # fmt: skip
+    at5 = leaders(rows, 5.0, "mean")
+    assert [(r.variant, r.mean_clearance_m) for r in at5] == [
+        ("d", 0.52),
+        ("b", 0.50),
+        ("A*", 0.30),
+    ]
+    assert [r.variant for r in leaders(rows, 10.0, "mean")] == ["e", "c", "A*"]
+
+
+def test_config_refusals() -> None:
+    with pytest.raises(ParameterError, match="A\\*"):
+        ParetoConfig(variants=(Variant("path", "λ=1", SearchParams(), PenaltyParams()),))
+    with pytest.raises(ParameterError, match="none"):
+        ParetoConfig(smoothing=("shortcut",))
+    with pytest.raises(ParameterError, match="controller"):
+        ParetoConfig(controllers=("nope",))
+
+
+def _rooms() -> OccupancyGrid:
+    occ = np.zeros((60, 90), dtype=bool)
+    occ[[0, -1], :] = occ[:, [0, -1]] = True
+    occ[20:40, 25:30] = True
+    occ[:25, 55:58] = True
+    occ[35:, 55:58] = True
+    return OccupancyGrid(occ, resolution_m=0.05, name="rooms")
+
+
+SMALL = dict(pairs=6, min_distance_m=1.0, closed_loop_pairs=1, bootstrap=200,
+             controllers=("pure-pursuit", "regulated"))  # fmt: skip
+
+
+def test_a_small_run_end_to_end() -> None:
+    variants = default_variants()
+    cfg = ParetoConfig(variants=variants[:1] + variants[1:17:3] + variants[17::9], **SMALL)  # type: ignore[arg-type]
+    r = run_pareto(_rooms(), cfg)
+    assert len(r.pairs) == 6 and r.floor_m == pytest.approx(0.3)
+    by = {(s.variant, s.smooth): s for s in r.summary}
+    assert by[("A*", "none")].extra_length_pct == 0.0
+    for s in r.summary:
+        # Every path keeps the floor; smoothing never lengthens past the grid path.
+        assert s.worst_clearance_m >= r.floor_m - 1e-9
+        if s.smooth != "none":
+            assert s.extra_length_pct <= by[(s.variant, "none")].extra_length_pct + 1e-9
+        if s.family != "astar":
+            assert s.mean_clearance_m >= by[("A*", "none")].mean_clearance_m - 0.05
+    assert {v.budget_pct for v in r.verdicts} == {2.0, 5.0, 10.0}
+    for v in r.verdicts:
+        clear = [c for _, _, c, _ in v.ranking]
+        assert clear == sorted(clear, reverse=True)
+        assert all(extra <= v.budget_pct + 1e-9 for *_, extra in v.ranking)
+    assert r.closed_loop and {c.controller for c in r.closed_loop} == {"pure-pursuit", "regulated"}
+    assert all(c.runs == 1 for c in r.closed_loop)
+
+
+def test_the_command_prints_json_and_writes_the_figure(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from clearnav.maps import write_npy_map
+
+    path = tmp_path / "rooms.npy"
+    write_npy_map(_rooms(), path)
+    code = main(["bench", "pareto", str(path), "--resolution", "0.05", "--pairs", "3",
+                 "--min-distance-m", "1", "--closed-loop-pairs", "0", "--bootstrap", "100",
+                 "--smooth", "shortcut", "--json", "--plot", str(tmp_path / "figs")])  # fmt: skip
+    assert code == 0
+    data = json.loads(capsys.readouterr().out)
+    (m,) = data["maps"]
+    assert {s["smooth"] for s in m["summary"]} == {"none", "shortcut"}
+    assert m["verdicts"] and m["closed_loop"] == []
+    assert (tmp_path / "figs" / f"pareto-{m['map']}.png").stat().st_size > 20_000
+
+
+def test_bad_flags_are_refused(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["bench", "pareto", "scenario:doorway", "--smooth", "spline"]) == 2
+    assert "--smooth 'spline'" in capsys.readouterr().err
+    assert main(["bench", "pareto", "scenario:doorway", "--pairs", "0"]) == 2
+    assert "--pairs must be" in capsys.readouterr().err
+    assert main(["bench", "pareto", "no-such-map.yaml"]) == 2
