@@ -26,11 +26,13 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from rclpy.parameter_client import AsyncParameterClient
 
+from clearnav.grid.continuous import ClearanceField
 from clearnav.grid.navmap import ClearanceParams, navigation_map
 from clearnav.maps import load_map
 from clearnav.messages import grid_to_msg, msg_to_path, pose_stamped_msg, rclpy_types
 from clearnav.planning.params import PenaltyParams
 from clearnav.planning.registry import plan
+from clearnav.planning.smoothing import SmoothingParams, smooth_path
 from clearnav.ros.map_server import MapServer
 from clearnav.ros.planner import Planner
 from clearnav.ros.qos import topic_qos
@@ -287,3 +289,27 @@ def test_occupancy_data_from_bytes_is_kept_as_is() -> None:
     # The builders fill OccupancyGrid.data from bytes (array.array('b')), the fast path.
     msg = grid_to_msg(TYPES, load_map(MAP), frame_id="map")
     assert isinstance(msg.data, array.array) and msg.data.typecode == "b"
+
+
+def test_smooth_parameter_publishes_the_core_smoothed_path(system: System) -> None:
+    client = AsyncParameterClient(system.probe, PLANNER.name)
+    assert system.spin_until(client.services_are_ready), "no parameter services"
+
+    def set_smooth(mode: str) -> Any:
+        future = client.set_parameters([Parameter("smooth", value=mode)])
+        assert system.spin_until(future.done)
+        return future.result().results[0]
+
+    refused = set_smooth("spline")
+    assert not refused.successful and "smooth must be one of" in refused.reason
+    try:
+        assert set_smooth("shortcut").successful
+        system.initial_pose(*START)
+        got = msg_to_path(system.goal(*GOAL))
+        nav, result = _core_path(START, GOAL)
+        want = smooth_path(result, nav, SmoothingParams(smooth="shortcut"), keep_min_clearance=True)
+        np.testing.assert_allclose(got, want.path_world_m, atol=1e-9)
+        assert len(got) < len(result.path_world_m)
+        assert ClearanceField(nav).keeps(got, want.floor_m)
+    finally:
+        assert set_smooth("none").successful
