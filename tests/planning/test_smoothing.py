@@ -28,7 +28,9 @@ def rooms(draw: st.DrawFn) -> tuple[OccupancyGrid, float, str]:
     for _ in range(draw(st.integers(0, 6))):
         x, y = rng.integers(0, w), rng.integers(0, h)
         occ[y : y + rng.integers(1, 5), x : x + rng.integers(1, 5)] = True
-    radius = draw(st.sampled_from([0.0, 0.1, 0.15, 0.2]))
+    # A robot radius (floor to obstacle edges) or, as a negative number, a literal d_min
+    # in cells (floor to obstacle centres).
+    radius = draw(st.sampled_from([0.0, 0.1, 0.15, 0.2, -1.0, -2.0, -2.5]))
     border = draw(st.sampled_from(["open", "obstacle"]))
     return OccupancyGrid(occ, resolution_m=0.1), radius, border
 
@@ -47,8 +49,9 @@ def test_smoothed_paths_keep_the_floor_everywhere_and_are_never_longer(
     room: tuple[OccupancyGrid, float, str], seed: int, which: int, mode: str
 ) -> None:
     grid, radius, border = room
-    nav = navigation_map(grid, ClearanceParams(border=border, safety_margin_m=0.0),
-                         robot_radius_m=radius)  # fmt: skip
+    d_min = -radius if radius < 0 else None
+    nav = navigation_map(grid, ClearanceParams(border=border, safety_margin_m=0.0, d_min=d_min),
+                         robot_radius_m=max(radius, 0.0))  # fmt: skip
     free = np.argwhere(nav.passable)
     if len(free) < 2:
         return
@@ -74,7 +77,7 @@ def test_smoothed_paths_keep_the_floor_everywhere_and_are_never_longer(
     for p, q in itertools.pairwise(c):
         n = max(2, math.ceil(np.hypot(*(q - p)) / 0.01) + 1)
         t = np.linspace(0.0, 1.0, n)[:, None]
-        d = oracle(p + t * (q - p), cells, edges=True) * grid.resolution_m
+        d = oracle(p + t * (q - p), cells, edges=nav.floor_to == "edges") * grid.resolution_m
         assert d.min() >= s.floor_m - 1e-6
     assert s.floor_m >= field.floor_m - 1e-12
     if seeks:
