@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from clearnav.errors import ParameterError
@@ -53,15 +53,13 @@ def test_smoothed_paths_keep_the_floor_everywhere_and_are_never_longer(
     nav = navigation_map(grid, ClearanceParams(border=border, safety_margin_m=0.0, d_min=d_min),
                          robot_radius_m=max(radius, 0.0))  # fmt: skip
     free = np.argwhere(nav.passable)
-    if len(free) < 2:
-        return
+    assume(len(free) >= 2)
     rng = np.random.default_rng(seed)
     a, b = free[rng.integers(len(free))], free[rng.integers(len(free))]
     search, penalty, seeks = PLANNERS[which]
     result = plan(nav, (int(a[1]), int(a[0])), (int(b[1]), int(b[0])), search=search,
                   penalty=penalty)  # fmt: skip
-    if not result.found:
-        return
+    assume(result.found and len(result.path_cells) >= 3)
     field = ClearanceField(nav)
     s = smooth_path(result, nav, SmoothingParams(smooth=mode), keep_min_clearance=seeks,
                     field=field)  # fmt: skip
