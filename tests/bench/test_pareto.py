@@ -54,7 +54,7 @@ def test_paired_bootstrap_covers_a_known_shift_and_not_zero() -> None:
 
 def test_the_sweep_has_every_knob_and_marks_nav2_defaults() -> None:
     variants = default_variants()
-    assert variants[0].family == "astar" and len(variants) == 1 + 8 + 8 + 64
+    assert variants[0].family == "astar" and len(variants) == 1 + 10 + 10 + 80
     shipped = {v.shipped for v in variants if v.shipped}
     assert shipped == set(SHIPPED.values())
     default = PenaltyParams()  # our --penalty inflation defaults are nav2_params.yaml's
@@ -108,7 +108,7 @@ SMALL = dict(pairs=6, min_distance_m=1.0, closed_loop_pairs=1, bootstrap=200,
 
 def test_a_small_run_end_to_end() -> None:
     variants = default_variants()
-    cfg = ParetoConfig(variants=variants[:1] + variants[1:17:3] + variants[17::9], **SMALL)  # type: ignore[arg-type]
+    cfg = ParetoConfig(variants=variants[:1] + variants[1:21:3] + variants[21::9], **SMALL)  # type: ignore[arg-type]
     r = run_pareto(_rooms(), cfg)
     assert len(r.pairs) == 6 and r.floor_m == pytest.approx(0.3)
     by = {(s.variant, s.smooth): s for s in r.summary}

@@ -69,11 +69,13 @@ FAMILIES: dict[Family, str] = {
     "inflation": "inflation cost (Nav2/Smac 2D)",
 }
 
-# The sweeps. λ from the paper's range and beyond; the inflation grid around Nav2's
+# The sweeps, wide enough that neither family's front is cut short by its last knob
+# on the shared maps (λ = 64 and a 2 m radius both still had length to spend there).
+# λ from the paper's range and beyond; the inflation grid around Nav2's
 # shipped values (its InflationLayer's code defaults 0.55 m / 10, nav2_params.yaml's
 # 0.7 m / 3; Smac 2D's cost_travel_multiplier 2).
-LAMBDAS = (0.5, 1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 64.0)
-INFLATION_RADII_M = (0.55, 0.7, 1.0, 2.0)
+LAMBDAS = (0.5, 1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 64.0, 128.0, 256.0)
+INFLATION_RADII_M = (0.55, 0.7, 1.0, 2.0, 3.0)
 COST_SCALING_FACTORS = (1.0, 3.0, 5.0, 10.0)
 TRAVEL_MULTIPLIERS = (1.0, 2.0, 4.0, 8.0)
 SHIPPED = {
@@ -114,12 +116,12 @@ class Variant:
 
 
 def default_variants() -> tuple[Variant, ...]:
-    """A*, both λ sweeps and the inflation grid (4 × 4 × 4), Nav2's defaults marked.
+    """A*, both λ sweeps and the inflation grid (5 × 4 × 4), Nav2's defaults marked.
 
     Returns
     -------
     tuple of Variant
-        81 variants: A*, 8 path-penalty λ, 8 priority λ, 64 inflation settings.
+        101 variants: A*, 10 path-penalty λ, 10 priority λ, 80 inflation settings.
     """
     out = [Variant("astar", "", SearchParams(planner="astar"), None)]
     clr = SearchParams(planner="clearance-astar")
@@ -359,7 +361,7 @@ def run_pareto(
         The map.
     config : ParetoConfig, optional
         The sweep; default :class:`ParetoConfig` (40 pairs 3 m apart, robot 0.2 m,
-        81 variants × 3 smoothings, budgets +2/+5/+10 %, 5 closed-loop pairs).
+        101 variants × 3 smoothings, budgets +2/+5/+10 %, 5 closed-loop pairs).
     progress : callable, optional
         ``progress(done, total)`` after each pair's planning, again after its
         smoothing, then once per closed-loop pair.
