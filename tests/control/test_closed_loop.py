@@ -97,3 +97,20 @@ def test_regulated_at_nav2_defaults_cuts_deeper_than_the_paper() -> None:
     regulated = runs["regulated"]
     assert regulated.trace.cmd_omega_radps.max() == pytest.approx(0.5 / 0.9, rel=1e-6)
     assert regulated.cross_track_max_m > runs["paper"].cross_track_max_m
+
+
+# The paper's follower aims at a path *point* (the first vertex past its lookahead,
+# as the paper's node does), so it needs a dense path; the others walk segments.
+@pytest.mark.parametrize("name", sorted(set(CONTROLLERS) - {"paper"}))
+def test_a_sparse_path_of_long_segments_is_followed_round_its_corners(name: str) -> None:
+    # Three long segments. The tracker once searched only the segment it was on when
+    # that segment was longer than its search window, pinned the robot to its end
+    # and sent it off the path after the corner.
+    occ = np.zeros((120, 160), dtype=bool)
+    nav = navigation_map(OccupancyGrid(occ, resolution_m=0.05), robot_radius_m=0.2)
+    path = np.array([[0.5, 0.5], [6.0, 0.5], [6.0, 5.0], [1.0, 5.5]])
+    start = RobotState(x_m=0.5, y_m=0.5, yaw_rad=0.0)
+    run = simulate(nav, path, make_controller(name, world=nav), start,
+                   params=SimParams(max_time_s=200.0))  # fmt: skip
+    assert run.outcome.value == "reached", (run.outcome, run.cross_track_max_m)
+    assert run.cross_track_max_m < 0.5

@@ -87,9 +87,12 @@ def test_a_staircase_in_open_space_becomes_one_segment() -> None:
                          ClearanceParams(border="open", safety_margin_m=0.0))  # fmt: skip
     stairs = [[0, 0], [1, 1], [2, 1], [3, 2], [4, 2], [5, 3]]
     s = smooth_path(stairs, nav, SmoothingParams(smooth="shortcut"))
-    assert s.path_world_m.tolist() == [[0.5, 0.5], [5.5, 3.5]]
+    assert s.corners == 2 and s.path_world_m[[0, -1]].tolist() == [[0.5, 0.5], [5.5, 3.5]]
+    steps = np.diff(s.path_world_m, axis=0)
+    assert np.hypot(*steps.T).max() <= 1.0 + 1e-12  # dense: one cell apart at most
+    assert np.allclose(steps[:, 1] * 5.0, steps[:, 0] * 3.0)  # all on the one segment
     assert s.shape.length_m == pytest.approx(math.hypot(5, 3))
-    assert s.shape.total_heading_change_rad == 0.0
+    assert s.shape.total_heading_change_rad == pytest.approx(0.0, abs=1e-9)
     assert s.grid_shape.total_heading_change_rad == pytest.approx(4 * math.pi / 4)
 
 
@@ -103,7 +106,7 @@ def test_a_shortcut_does_not_cut_through_the_floor() -> None:
     assert r.found
     s = smooth_path(r, nav, SmoothingParams(smooth="shortcut"))
     field = ClearanceField(nav)
-    assert len(s.path_world_m) >= 3  # it has to turn the corner
+    assert s.corners >= 3  # it has to turn the corner
     assert field.polyline_min(s.path_world_m) >= 0.5 - 1e-9
     ends = s.path_world_m[[0, -1]]
     assert field.segment_min(*ends) < 0.5  # the straight line would have cut the floor

@@ -309,7 +309,7 @@ def test_smooth_parameter_publishes_the_core_smoothed_path(system: System) -> No
         nav, result = _core_path(START, GOAL)
         want = smooth_path(result, nav, SmoothingParams(smooth="shortcut"), keep_min_clearance=True)
         np.testing.assert_allclose(got, want.path_world_m, atol=1e-9)
-        assert len(got) < len(result.path_world_m)
+        assert want.corners < len(result.path_world_m) and want.shape.length_m < result.length_m
         assert ClearanceField(nav).keeps(got, want.floor_m)
     finally:
         assert set_smooth("none").successful

@@ -621,9 +621,13 @@ def _closed_loop(
                 continue
             dx, dy = path[min(2, len(path) - 1)] - path[0]
             start = RobotState(x_m=path[0, 0], y_m=path[0, 1], yaw_rad=math.atan2(dy, dx))
+            # Long paths get the time they need (6 s per metre, 0.17 m/s on average),
+            # so that a run ends by reaching, colliding or sticking, not by the budget.
+            length_m = float(np.hypot(*np.diff(path, axis=0).T).sum()) if len(path) > 1 else 0.0
+            sim = replace(cfg.sim, max_time_s=max(cfg.sim.max_time_s, 6.0 * length_m))
             for name, controller in controllers.items():
                 try:
-                    run = simulate(nav, path, controller, start, params=cfg.sim)
+                    run = simulate(nav, path, controller, start, params=sim)
                 except CellBlockedError:
                     continue
                 runs.setdefault((lead.method, name), []).append(run)

@@ -388,6 +388,7 @@ def _smoothed_json(s: SmoothedPath | None) -> dict[str, Any]:
         "smoothed": {
             "path_world": [[round(x, 6), round(y, 6)] for x, y in s.path_world_m.tolist()],
             **_shape_json(s.shape),
+            "corners": s.corners,
             "floor_m": s.floor_m,
             "measured_to": "obstacle edges" if s.floor_to == "edges" else "obstacle centres",
             "sweeps": s.sweeps,
@@ -404,8 +405,9 @@ def _smoothed_text(s: SmoothedPath) -> list[str]:
     limit = {None: "", True: "; turning limit met", False: "; turning limit NOT met where the "
              "floor allows no wider turn"}[s.curvature_limit_met]  # fmt: skip
     lines = [
-        f"  smoothed ({s.mode}, {len(s.path_world_m)} points, keeps >= {s.floor_m:.3f} m along "
-        f"every segment{limit}): length {a.length_m:.2f} m (grid {g.length_m:.2f} m)",
+        f"  smoothed ({s.mode}, {len(s.path_world_m)} points"
+        + (f", {s.corners} corners" if s.mode == "shortcut" else "")
+        + f", keeps >= {s.floor_m:.3f} m along every segment{limit}): length {a.length_m:.2f} m (grid {g.length_m:.2f} m)",
         f"    exact clearance to obstacle {'edges' if s.floor_to == 'edges' else 'centres'}: min "
         f"{a.min_clearance_m:.3f} m (grid {g.min_clearance_m:.3f}), mean {a.mean_clearance_m:.3f} "
         f"m (grid {g.mean_clearance_m:.3f})",

@@ -65,15 +65,22 @@ def project(
     y_m: float,
     first_segment: int = 0,
     window_m: float = SEARCH_WINDOW_M,
+    from_arc_m: float = 0.0,
 ) -> Projection:
-    """Closest point on segments ``first_segment..`` within ``window_m`` of arc length."""
+    """Closest point on segments ``first_segment..`` that start within ``window_m`` of arc
+    length past ``from_arc_m`` (the previous closest point; the segment's start if earlier).
+
+    The next segment is always searched too, however long the current one: a sparse
+    path (a shortcut's few long segments) must not pin the robot to the end of the
+    segment it has passed.
+    """
     n = path.shape[0]
     p = np.array([x_m, y_m])
     if n == 1:
         return Projection(0, path[0].copy(), float(np.hypot(*(path[0] - p))), 0.0)
     first = min(max(first_segment, 0), n - 2)
-    last = int(np.searchsorted(s, s[first] + window_m, side="right"))
-    last = min(max(last, first + 1), n - 1)  # segments first..last-1
+    last = int(np.searchsorted(s, max(s[first], from_arc_m) + window_m, side="right"))
+    last = min(max(last, first + 2), n - 1)  # segments first..last-1
     a = path[first:last]
     d = path[first + 1 : last + 1] - a
     len2 = np.einsum("ij,ij->i", d, d)
@@ -175,11 +182,13 @@ class PathTracker:
         self._path: NDArray[np.float64] | None = None
         self._s: NDArray[np.float64] = np.zeros(1)
         self._segment = 0
+        self._arc_m = 0.0
 
     def reset(self) -> None:
         """Forget the path and the progress along it."""
         self._path = None
         self._segment = 0
+        self._arc_m = 0.0
 
     def locate(
         self, state: RobotState, path_world_m: ArrayLike
@@ -193,7 +202,9 @@ class PathTracker:
             self._path = path.copy()
             self._s = arc_lengths(path)
             self._segment = 0
+            self._arc_m = 0.0
             window = math.inf  # the first search covers the whole path
-        proj = project(path, self._s, state.x_m, state.y_m, self._segment, window)
+        proj = project(path, self._s, state.x_m, state.y_m, self._segment, window, self._arc_m)
         self._segment = proj.segment
+        self._arc_m = proj.s_m
         return path, self._s, proj

@@ -34,6 +34,7 @@ Grids", AAAI 2007.
 
 from __future__ import annotations
 
+import itertools
 import math
 import time
 from dataclasses import dataclass
@@ -158,6 +159,10 @@ class SmoothedPath:
         path's own minimum clearance when that was to be kept and is higher.
     floor_to : {"edges", "centres"}
         What clearance is measured to (the map's floor measure).
+    corners : int
+        Vertices where the path turns or ends: the shortcut's kept grid cells (its
+        points in between lie on straight segments, one cell apart); the number of
+        points for the other modes.
     sweeps : int
         Elastic sweeps done (0 for the other modes).
     curvature_limit_met : bool or None
@@ -174,6 +179,7 @@ class SmoothedPath:
     grid_shape: PathShape
     floor_m: float
     floor_to: MeasureTo
+    corners: int
     sweeps: int
     curvature_limit_met: bool | None
     time_ms: float
@@ -324,8 +330,10 @@ def smooth_path(
     ...                      ClearanceParams(border="open", safety_margin_m=0.0))
     >>> stairs = [[0, 0], [1, 1], [2, 1], [3, 2], [4, 2], [5, 3]]
     >>> s = smooth_path(stairs, nav, SmoothingParams(smooth="shortcut"))
-    >>> s.path_world_m.tolist(), round(s.shape.length_m, 4), round(s.grid_shape.length_m, 4)
-    ([[0.5, 0.5], [5.5, 3.5]], 5.831, 6.2426)
+    >>> s.corners, s.path_world_m[[0, -1]].tolist(), len(s.path_world_m)  # one cell apart
+    (2, [[0.5, 0.5], [5.5, 3.5]], 7)
+    >>> round(s.shape.length_m, 4), round(s.grid_shape.length_m, 4)
+    (5.831, 6.2426)
     """
     t0 = time.perf_counter()
     p = SmoothingParams() if params is None else params
@@ -352,13 +360,18 @@ def smooth_path(
     xs = np.ascontiguousarray(cells[:, 0], dtype=np.float64)
     ys = np.ascontiguousarray(cells[:, 1], dtype=np.float64)
     sweeps = 0
+    corners = len(cells)
     limit_met: bool | None = None
     note = ""
     if p.smooth == "none" or len(cells) < 3:
         out = np.column_stack([xs, ys])
     elif p.smooth == "shortcut":
         keep = _k.shortcut(xs, ys, pad, value, edges, floor)
-        out = np.column_stack([xs[keep], ys[keep]])
+        corners = len(keep)
+        # Points every cell along each straight segment: the same polyline, but dense
+        # as every grid path is, for followers that aim at path points (the paper's,
+        # Nav2's DWB) and for /vis_path consumers.
+        out = _densify(np.column_stack([xs[keep], ys[keep]]), 1.0)
     else:
         target = np.ascontiguousarray(value[cells[:, 1], cells[:, 0]])  # exact at centres
         kappa_max = 0.0 if p.min_turning_radius_m == 0.0 else res / p.min_turning_radius_m
@@ -385,6 +398,7 @@ def smooth_path(
         grid_shape=grid_shape,
         floor_m=floor_m,
         floor_to=field.to,
+        corners=corners if note == "" else len(grid_m),
         sweeps=int(sweeps),
         curvature_limit_met=limit_met,
         time_ms=(time.perf_counter() - t0) * 1e3,
@@ -419,6 +433,19 @@ def _turns(p: NDArray[np.float64]) -> NDArray[np.float64]:
     cross = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
     dot = (a * b).sum(axis=1)
     return np.asarray(np.abs(np.arctan2(cross, dot)), dtype=np.float64)
+
+
+def _densify(p: NDArray[np.float64], spacing: float) -> NDArray[np.float64]:
+    """The polyline with points added along each segment, at most ``spacing`` apart; every
+    original vertex is kept exactly."""
+    parts = [p[:1]]
+    for a, b in itertools.pairwise(p):
+        n = max(1, math.ceil(float(np.hypot(*(b - a))) / spacing))
+        t = np.arange(1, n + 1, dtype=np.float64)[:, None] / n
+        seg = a + t * (b - a)
+        seg[-1] = b
+        parts.append(seg)
+    return np.concatenate(parts)
 
 
 def _resample(p: NDArray[np.float64], spacing: float) -> NDArray[np.float64]:
