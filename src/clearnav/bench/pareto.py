@@ -425,12 +425,12 @@ def run_pareto(
                     records.append(_missing(v, mode, pair.index, math.nan))
                     continue
                 result, shape = found
-                t0 = time.perf_counter()
+                t_smooth = time.perf_counter()
                 sm = smooth_path(result, nav, SmoothingParams(smooth=mode),
                                  keep_min_clearance=seeks_clearance(v.search, v.penalty),
                                  field=field_, safe_clearance_m=safe_m, spacing_m=spacing,
                                  grid_shape=shape)  # fmt: skip
-                ms = result.time_ms + (time.perf_counter() - t0) * 1e3
+                ms = result.time_ms + (time.perf_counter() - t_smooth) * 1e3
                 paths[(vi, mode, pair.index)] = sm.path_world_m
                 records.append(_record(v, mode, pair.index, sm.shape, ms))
         if progress is not None:
