@@ -49,7 +49,8 @@ def test_the_plan_estimate_counts_the_maps_and_the_search() -> None:
     # multiplier (8), g + parent + heap position (16), open list (2).
     assert e.peak_bytes == 45 * SIDE * SIDE
     assert e.what == f"a {SIDE}x{SIDE} plan (clearance-astar)"
-    assert plan_estimate((SIDE, SIDE), "astar").bytes_per_cell == 17 + 2 + 13 + 2
+    # A* runs jump point search: g + parent + heap position (16), as the heap kernel.
+    assert plan_estimate((SIDE, SIDE), "astar").bytes_per_cell == 17 + 2 + 16 + 2
     assert plan_estimate((SIDE, SIDE), "bfs", navigation_map=False).bytes_per_cell == 2 + 12 + 2
     assert clearance_estimate((10, 10), border_is_obstacle=False).peak_bytes == 900
     with pytest.raises(ParameterError, match="planner must be one of"):

@@ -86,15 +86,16 @@ _KERNEL = {
     "monotone": 8 + 4 + 1,  # g float64, parent int32, closed uint8
     "best_first": 8 + 4 + 4,  # g float64, parent int32, heap position int32
     "bfs": 4 + 4 + 4,  # parent, seen mark and FIFO queue, int32
+    "jps": 8 + 4 + 4,  # g float64, parent int32, heap position int32 (jump points only)
 }
-Kernel = Literal["monotone", "best_first", "bfs"]
+Kernel = Literal["monotone", "best_first", "bfs", "jps"]
 
 # Which kernel each planner runs with its defaults (see planning.search.prepare),
 # and whether it has a per-cell penalty array.
 _PLANNERS: dict[str, tuple[Kernel, bool]] = {
     "clearance-astar": ("best_first", True),
-    "astar": ("monotone", False),
-    "dijkstra": ("monotone", False),
+    "astar": ("jps", False),
+    "dijkstra": ("jps", False),
     "gbfs": ("best_first", False),
     "bfs": ("bfs", False),
 }

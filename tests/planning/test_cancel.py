@@ -1,9 +1,11 @@
 """A search stops when its ``cancel`` event is set: before it starts, or mid-search.
 
-Each of the three kernels is covered: BFS, the radix-heap A* (``astar``,
-``dijkstra``) and the best-first heap (``clearance-astar``, ``gbfs``). The map is
-3000² with a wall across it and one gap at the far end, so a search from one side
-to the other has millions of expansions to do.
+Each of the four kernels is covered: BFS, jump point search (``astar``,
+``dijkstra``), the radix-heap A* (the same with ``jump_points=False``) and the
+best-first heap (``clearance-astar``, ``gbfs``). The map is 3000² with a wall
+across it and one gap at the far end, so a search from one side to the other has
+millions of expansions to do; jump point search, which crosses open space in a
+few expansions, gets the same map strewn with random blocks instead.
 """
 
 from __future__ import annotations
@@ -24,11 +26,14 @@ SIZE = 3000
 START = (0, 0)
 GOAL = (SIZE - 1, 0)
 
-# planner name -> the kernel it runs (checked, so each kernel stays covered)
+# planner name ("/cells": jump_points=False) -> the kernel it runs (checked, so each
+# kernel stays covered)
 KERNELS = {
     "bfs": "bfs",
-    "astar": "monotone",
-    "dijkstra": "monotone",
+    "astar": "jps",
+    "dijkstra": "jps",
+    "astar/cells": "monotone",
+    "dijkstra/cells": "monotone",
     "clearance-astar": "best_first",
     "gbfs": "best_first",
 }
@@ -43,8 +48,20 @@ def walled() -> NDArray[np.bool_]:
 
 
 @cache
+def cluttered() -> NDArray[np.bool_]:
+    """The walled map with 15 % of its cells blocked at random (corners kept free)."""
+    blocked = walled() | (np.random.default_rng(7).random((SIZE, SIZE)) < 0.15)
+    for x, y in (START, GOAL, (SIZE - 1, SIZE - 1)):
+        blocked[y, x] = False
+    return blocked
+
+
+@cache
 def planner(name: str) -> GridPlanner:
-    return GridPlanner(walled(), name)
+    base, _, variant = name.partition("/")
+    if variant == "cells":
+        return GridPlanner(walled(), base, jump_points=False)
+    return GridPlanner(cluttered() if KERNELS[name] == "jps" else walled(), base)
 
 
 @pytest.mark.parametrize("name", sorted(KERNELS))
@@ -85,7 +102,8 @@ def test_cancel_from_another_thread_stops_a_long_search(name: str) -> None:
         timer.cancel()
     assert r.status is PlanStatus.CANCELLED
     assert 0 < r.expansions < full.expansions
-    assert r.expansions % PROGRESS_EVERY == 0  # stopped at one of the kernel's checks
+    if KERNELS[name] != "jps":  # it also checks after every 65536 cells its jumps scan
+        assert r.expansions % PROGRESS_EVERY == 0  # stopped at one of the kernel's checks
 
     # With a progress callback too: the ticker thread copies the event.
     cancel.clear()
@@ -95,7 +113,7 @@ def test_cancel_from_another_thread_stops_a_long_search(name: str) -> None:
 
 
 def test_a_cancelled_search_returns_long_before_the_full_one() -> None:
-    p = planner("dijkstra")
+    p = planner("dijkstra/cells")
     started = time.perf_counter()
     full = p.plan(START, GOAL)
     full_s = time.perf_counter() - started

@@ -58,6 +58,9 @@ def _configs(grid: np.ndarray) -> dict[str, Planner]:
     def a(**kw: object) -> Planner:
         return with_options(astar, unknown="obstacle", corner_cutting=False, **kw)
 
+    def a_cells(**kw: object) -> Planner:  # every cell expanded: the radix-heap kernel
+        return a(jump_points=False, **kw)
+
     def ca(**kw: object) -> Planner:
         return with_options(clearance_astar, clearance=clr, unknown="obstacle", **kw)
 
@@ -65,17 +68,24 @@ def _configs(grid: np.ndarray) -> dict[str, Planner]:
         return with_options(seed_clearance_astar, clearance=seed_clr, **kw)
 
     plain = {"unknown": "obstacle", "corner_cutting": False}
+    cells = {**plain, "jump_points": False}
     return {
-        "astar8": a(connectivity=8, heuristic="octile"),
+        "astar8": a_cells(connectivity=8, heuristic="octile"),
+        "astar8_jps": a(connectivity=8, heuristic="octile", jump_points=True),
+        "astar8_jps_euclid": a(connectivity=8, heuristic="euclidean", jump_points=True),
+        "astar8_jps_budget": a(
+            connectivity=8, heuristic="octile", max_expansions=10, jump_points=True
+        ),
+        "dijkstra8_jps": with_options(dijkstra, connectivity=8, jump_points=True, **plain),
         "astar8_cut": with_options(
             astar, connectivity=8, corner_cutting=True, heuristic="octile", unknown="obstacle"
         ),
-        "astar8_euclid": a(connectivity=8, heuristic="euclidean"),
+        "astar8_euclid": a_cells(connectivity=8, heuristic="euclidean"),
         "astar4": a(connectivity=4, heuristic="manhattan"),
         # An inadmissible heuristic runs on the binary-heap kernel with g_weight 1.
         "astar8_manhattan": a(connectivity=8, heuristic="manhattan", allow_inadmissible=True),
-        "astar8_budget": a(connectivity=8, heuristic="octile", max_expansions=40),
-        "dijkstra8": with_options(dijkstra, connectivity=8, **plain),
+        "astar8_budget": a_cells(connectivity=8, heuristic="octile", max_expansions=40),
+        "dijkstra8": with_options(dijkstra, connectivity=8, **cells),
         "dijkstra4": with_options(dijkstra, connectivity=4, **plain),
         "bfs8": with_options(bfs, connectivity=8, **plain),
         "bfs4": with_options(bfs, connectivity=4, **plain),

@@ -615,3 +615,202 @@ def trace_path(parent: np.ndarray, goal: int, width_p: int) -> np.ndarray:
         out[i, 1] = node // width_p - 1
         node = parent[node]
     return out
+
+
+# -- Jump point search -------------------------------------------------------------
+#
+# Harabor & Grastien, "Online Graph Pruning for Pathfinding on Grid Maps" (AAAI
+# 2011), on 8-connected grids where a diagonal step needs both cells beside it
+# (no corner cutting, the rule of "Improving Jump Point Search", ICAPS 2014).
+# With that rule a diagonal move has no forced neighbours (the two cells behind it
+# are free by construction), and a straight move has one on a side whose cell
+# behind (beside the previous cell) is blocked while the side cell is free: the
+# robot may turn there (the side cell and the diagonal forward on that side).
+
+
+# A jump scans many cells per expansion: the search also publishes its count and
+# reads the stop flag after every this many scanned cells.
+_SCAN_EVERY = 1 << 16
+
+
+@njit(cache=True, inline="always")
+def _jps_straight(passable: np.ndarray, width_p: int, node: int, dx: int, dy: int,
+                  goal: int, scan: np.ndarray) -> int:  # fmt: skip
+    """The first jump point from ``node`` along a straight direction, or -1.
+
+    ``scan[0]`` counts the cells looked at.
+    """
+    step = dy * width_p + dx
+    side = dx * width_p + dy  # the perpendicular offset (either sign is checked)
+    n = node
+    while True:
+        scan[0] += 1
+        n += step
+        if passable[n] == 0:
+            return -1
+        if n == goal:
+            return n
+        back = n - step
+        if (passable[n + side] != 0 and passable[back + side] == 0) or (
+            passable[n - side] != 0 and passable[back - side] == 0
+        ):
+            return n
+
+
+@njit(cache=True, inline="always")
+def _jps_diagonal(passable: np.ndarray, width_p: int, node: int, dx: int, dy: int,
+                  goal: int, scan: np.ndarray) -> int:  # fmt: skip
+    """The first jump point from ``node`` along a diagonal, or -1 (``scan`` as above)."""
+    n = node
+    while True:
+        scan[0] += 1
+        if passable[n + dx] == 0 or passable[n + dy * width_p] == 0:
+            return -1  # the step would cut a corner
+        n += dy * width_p + dx
+        if passable[n] == 0:
+            return -1
+        if n == goal:
+            return n
+        if (_jps_straight(passable, width_p, n, dx, 0, goal, scan) != -1
+                or _jps_straight(passable, width_p, n, 0, dy, goal, scan) != -1):  # fmt: skip
+            return n
+
+
+@njit(cache=True, inline="always")
+def _sign(v: int) -> int:
+    return int(v > 0) - int(v < 0)
+
+
+@njit(cache=True, nogil=True)
+def jump_point_search(
+    passable: np.ndarray,
+    width_p: int,
+    start: int,
+    goal: int,
+    h_kind: int,
+    max_expansions: int,
+    g: np.ndarray,
+    parent: np.ndarray,
+    pos: np.ndarray,
+    counter: np.ndarray,
+) -> tuple[int, int]:
+    """A* (Dijkstra with ``h_kind = 0``) over jump points, uniform costs, no corner cutting.
+
+    Same optimal cost as :func:`best_first_search` on the 8-neighbourhood without
+    corner cutting and unit step multipliers; ``expansions`` counts jump points.
+    On success the cells between consecutive jump points are linked in
+    ``parent`` too, so :func:`trace_path` returns every cell. ``pos`` must be filled
+    with UNSEEN; ``g``, ``parent`` and ``counter`` as for :func:`best_first_search`,
+    except that the count is published and the stop flag read also after every
+    ``_SCAN_EVERY`` cells scanned by the jumps (one expansion can scan a whole row).
+    Returns (status, expansions).
+    """
+    heap_node = np.empty(1024, np.int32)
+    heap_f = np.empty(1024, np.float64)
+    heap_h = np.empty(1024, np.float64)
+    goal_x = goal % width_p
+    goal_y = goal // width_p
+    dirs_x = np.empty(8, np.int64)
+    dirs_y = np.empty(8, np.int64)
+    scan = np.zeros(1, np.int64)
+    next_check = _SCAN_EVERY
+
+    g[start] = 0.0
+    parent[start] = -1
+    h0 = _heuristic(h_kind, start % width_p - goal_x, start // width_p - goal_y)
+    _heap_push(heap_node, heap_f, heap_h, pos, 0, start, h0, h0)
+    size = 1
+    expansions = 0
+    while size > 0:
+        size -= 1
+        node = _heap_pop(heap_node, heap_f, heap_h, pos, size)
+        pos[node] = CLOSED
+        if node == goal:
+            _link_cells(parent, goal, width_p)
+            return STATUS_FOUND, expansions
+        if expansions >= max_expansions:
+            return STATUS_EXPANSION_LIMIT, expansions
+        expansions += 1
+        if (expansions & _PROGRESS_MASK) == 0 or scan[0] >= next_check:
+            next_check = scan[0] + _SCAN_EVERY
+            counter[0] = expansions
+            if counter[1] != 0:
+                return STATUS_CANCELLED, expansions
+        x = node % width_p
+        y = node // width_p
+        # The directions to jump in: all eight from the start, else the pruned set.
+        n_dirs = 0
+        p = parent[node]
+        if p == -1:
+            for ddx in (-1, 0, 1):
+                for ddy in (-1, 0, 1):
+                    if ddx != 0 or ddy != 0:
+                        dirs_x[n_dirs] = ddx
+                        dirs_y[n_dirs] = ddy
+                        n_dirs += 1
+        else:
+            dx = _sign(x - p % width_p)
+            dy = _sign(y - p // width_p)
+            dirs_x[0] = dx
+            dirs_y[0] = dy
+            n_dirs = 1
+            if dx != 0 and dy != 0:
+                dirs_x[1], dirs_y[1] = dx, 0
+                dirs_x[2], dirs_y[2] = 0, dy
+                n_dirs = 3
+            else:
+                side = dx * width_p + dy
+                back = node - (dy * width_p + dx)
+                for s in (1, -1):
+                    if passable[node + s * side] != 0 and passable[back + s * side] == 0:
+                        # Turn towards the side: the side cell, and the diagonal forward.
+                        sx = s * dy  # the side's (x, y) direction: (dy, dx) turned
+                        sy = s * dx
+                        dirs_x[n_dirs], dirs_y[n_dirs] = sx, sy
+                        dirs_x[n_dirs + 1], dirs_y[n_dirs + 1] = dx + sx, dy + sy
+                        n_dirs += 2
+        g_node = g[node]
+        for k in range(n_dirs):
+            ddx = dirs_x[k]
+            ddy = dirs_y[k]
+            if ddx != 0 and ddy != 0:
+                jp = _jps_diagonal(passable, width_p, node, ddx, ddy, goal, scan)
+            else:
+                jp = _jps_straight(passable, width_p, node, ddx, ddy, goal, scan)
+            if jp == -1:
+                continue
+            q = pos[jp]
+            if q == CLOSED:
+                continue
+            steps = max(abs(jp % width_p - x), abs(jp // width_p - y))
+            tg = g_node + (steps * _SQRT2 if ddx != 0 and ddy != 0 else float(steps))
+            if q == UNSEEN:
+                g[jp] = tg
+                parent[jp] = node
+                h = _heuristic(h_kind, jp % width_p - goal_x, jp // width_p - goal_y)
+                if size == heap_node.shape[0]:
+                    heap_node, heap_f, heap_h = _heap_grown(heap_node, heap_f, heap_h, size)
+                _heap_push(heap_node, heap_f, heap_h, pos, size, jp, tg + h, h)
+                size += 1
+            elif tg < g[jp]:
+                g[jp] = tg
+                parent[jp] = node
+                h = heap_h[q]
+                _heap_decrease_key(heap_node, heap_f, heap_h, pos, jp, tg + h, h)
+    return STATUS_NO_PATH, expansions
+
+
+@njit(cache=True, nogil=True)
+def _link_cells(parent: np.ndarray, goal: int, width_p: int) -> None:
+    """Point every cell between consecutive jump points of the goal's path at the previous one."""
+    node = goal
+    while parent[node] != -1:
+        p = parent[node]
+        step = _sign(node // width_p - p // width_p) * width_p + _sign(node % width_p - p % width_p)
+        c = node - step
+        while c != p:
+            parent[node] = c
+            node = c
+            c -= step
+        parent[node] = p
+        node = p

@@ -91,6 +91,12 @@ class SearchParams:
         None, ge=1, metavar="N", help="search budget; running out is a status, not an error",
         none_means="no limit",
     )  # fmt: skip
+    jump_points: bool = param(
+        True,
+        help="jump point search wherever it gives the same optimal cost: uniform step costs "
+        "(A*, Dijkstra, Clearance A* at λ = 0) on 8 neighbours without corner cutting; "
+        "--no-jump-points expands every cell, as plain A*",
+    )
     compat: Literal["seed"] | None = param(
         None,
         help="seed: the paper's planner bit for bit (Manhattan clearance, f-only penalty, "

@@ -170,6 +170,7 @@ class GridPlanner:
         heuristic: HeuristicName | None = None,
         unknown: UnknownPolicy | None = None,
         allow_inadmissible: bool = False,
+        jump_points: bool = SearchParams.jump_points,
     ) -> None:
         info = planner_info(planner)
         pen: PenaltyParams | None = None
@@ -207,6 +208,7 @@ class GridPlanner:
             allow_inadmissible=allow_inadmissible or info.allow_inadmissible,
             penalty=pen,
             bfs=info.bfs,
+            jump_points=jump_points,
         )
         self._workspace = _Workspace(self._prepared.passable.shape[0])
         self._penalty = pen
@@ -266,6 +268,7 @@ class GridPlanner:
             connectivity=s.connectivity,
             corner_cutting=s.corner_cutting,
             heuristic=s.heuristic if info.heuristic else None,
+            jump_points=s.jump_points,
         )
 
     @property

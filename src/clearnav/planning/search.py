@@ -84,7 +84,7 @@ GridInput = NavigationMap | OccupancyGrid | ArrayLike
 
 _EMPTY = np.empty(0, dtype=np.float64)
 
-Kernel = Literal["monotone", "best_first", "bfs"]
+Kernel = Literal["monotone", "best_first", "bfs", "jps"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -329,6 +329,15 @@ class _Prepared:
                 closed=ws.closed, counter=counter,
             )  # fmt: skip
             return status, expansions, float(ws.g[t_flat])
+        if self.kernel == "jps":
+            ws.pos.fill(_kernels.UNSEEN)
+            status, expansions = _kernels.jump_point_search(
+                passable=self.passable, width_p=width_p, start=s_flat, goal=t_flat,
+                h_kind=self.h_code, max_expansions=budget, g=ws.g, parent=ws.parent,
+                pos=ws.pos, counter=counter,
+            )  # fmt: skip
+            cost = float(ws.g[t_flat]) if status == _kernels.STATUS_FOUND else math.inf
+            return status, expansions, cost
         ws.pos.fill(_kernels.UNSEEN)
         status, expansions = _kernels.best_first_search(
             passable=self.passable, step_mult=self.step_mult, prio_add=self.prio_add,
@@ -418,12 +427,15 @@ def prepare(
     allow_inadmissible: bool,
     penalty: PenaltyParams | None = None,
     bfs: bool = False,
+    jump_points: bool = SearchParams.jump_points,
 ) -> _Prepared:
     """Build the padded search arrays of one planner configuration on one world."""
     started = time.perf_counter()
     conn = check_connectivity(connectivity)
     if not isinstance(corner_cutting, bool):
         raise ParameterError(f"corner_cutting must be True or False, got {corner_cutting!r}")
+    if not isinstance(jump_points, bool):
+        raise ParameterError(f"jump_points must be True or False, got {jump_points!r}")
     h_name: HeuristicName = default_heuristic(conn) if heuristic is None else heuristic
     h_code = heuristic_code(h_name)
     admissible = is_admissible(h_name, conn)
@@ -451,6 +463,10 @@ def prepare(
         kernel = "monotone"
     else:
         kernel = "best_first"
+    cut = corner_cutting and not world.guard_corners
+    if kernel == "monotone" and jump_points and conn == 8 and not cut:
+        # The same optimal cost from far fewer expansions: only jump points are queued.
+        kernel = "jps"
     n = shape[0] * shape[1]
     per_cell = search_bytes_per_cell(kernel, penalty=penalised) - PASSABLE_BYTES_PER_CELL
     check_memory(MemoryEstimate(f"a {shape[1]}x{shape[0]} plan ({planner})", n, per_cell * n))
@@ -483,7 +499,6 @@ def prepare(
         else:
             prio_add = _penalty_array(distance, lam, 0.0)
             optimal = False
-    cut = corner_cutting and not world.guard_corners
     return _Prepared(
         world=world,
         planner=planner,
@@ -564,6 +579,7 @@ def astar(
     min_clearance: float | None = None,
     max_expansions: int | None = None,
     allow_inadmissible: bool = False,
+    jump_points: bool = SearchParams.jump_points,
 ) -> PlanResult:
     """Shortest path by A* (straight step 1, diagonal √2).
 
@@ -605,6 +621,11 @@ def astar(
     allow_inadmissible : bool, default False
         Accept an inadmissible heuristic (manhattan on 8 neighbours), giving up
         the shortest-path guarantee.
+    jump_points : bool, default True
+        Search over jump points (Harabor and Grastien 2011) where that gives the same
+        optimal cost: uniform step costs on 8 neighbours without corner cutting.
+        Ties between equally short paths may then fall another way; ``expansions``
+        counts jump points. False expands every cell.
 
     Returns
     -------
@@ -646,12 +667,15 @@ def astar(
     >>> result.status.value, round(result.length_cells, 4)
     ('found', 6.8284)
     >>> result.path_cells.tolist()  # no corner cutting past the wall's ends
-    [[0, 2], [1, 3], [1, 4], [2, 4], [3, 4], [4, 3], [4, 2]]
+    [[0, 2], [1, 1], [1, 0], [2, 0], [3, 0], [4, 1], [4, 2]]
+    >>> result.expansions, astar(grid, (0, 2), (4, 2), jump_points=False).expansions
+    (7, 14)
     """
     world = world_of(grid, unknown=unknown, min_clearance=min_clearance)
     prepared = prepare(world, planner="astar", connectivity=connectivity,
                        corner_cutting=corner_cutting, heuristic=heuristic, g_weight=1.0,
-                       allow_inadmissible=allow_inadmissible)  # fmt: skip
+                       allow_inadmissible=allow_inadmissible,
+                       jump_points=jump_points)  # fmt: skip
     return _once(prepared, start, goal, max_expansions)
 
 
@@ -665,6 +689,7 @@ def dijkstra(
     unknown: UnknownPolicy | None = None,
     min_clearance: float | None = None,
     max_expansions: int | None = None,
+    jump_points: bool = SearchParams.jump_points,
 ) -> PlanResult:
     """Shortest path by Dijkstra's algorithm (uniform-cost search, no heuristic).
 
@@ -696,6 +721,11 @@ def dijkstra(
         Stop with ``PlanStatus.EXPANSION_LIMIT`` after this many expansions (> 0);
         None (the default) for no limit.
 
+    jump_points : bool, default True
+        Search over jump points (Harabor and Grastien 2011) where that gives the same
+        optimal cost: uniform step costs on 8 neighbours without corner cutting.
+        Ties between equally short paths may then fall another way; ``expansions``
+        counts jump points. False expands every cell.
     Returns
     -------
     PlanResult
@@ -730,12 +760,12 @@ def dijkstra(
     Examples
     --------
     >>> dijkstra(np.zeros((5, 5), dtype=bool), (0, 0), (4, 2)).path_cells.tolist()
-    [[0, 0], [1, 0], [2, 0], [3, 1], [4, 2]]
+    [[0, 0], [1, 1], [2, 2], [3, 2], [4, 2]]
     """
     world = world_of(grid, unknown=unknown, min_clearance=min_clearance)
     prepared = prepare(world, planner="dijkstra", connectivity=connectivity,
                        corner_cutting=corner_cutting, heuristic="zero", g_weight=1.0,
-                       allow_inadmissible=False)  # fmt: skip
+                       allow_inadmissible=False, jump_points=jump_points)  # fmt: skip
     return _once(prepared, start, goal, max_expansions)
 
 
@@ -938,6 +968,7 @@ def clearance_astar(
     heuristic: HeuristicName | None = None,
     unknown: UnknownPolicy | None = None,
     max_expansions: int | None = None,
+    jump_points: bool = SearchParams.jump_points,
 ) -> PlanResult:
     """Clearance A*: A* that keeps away from obstacles.
 
@@ -1000,6 +1031,11 @@ def clearance_astar(
     a plain grid's world; a navigation map already fixes them, so giving any of
     them with one is an error.
 
+    jump_points : bool, default True
+        Search over jump points (Harabor and Grastien 2011) where that gives the same
+        optimal cost: uniform step costs on 8 neighbours without corner cutting (here: λ = 0).
+        Ties between equally short paths may then fall another way; ``expansions``
+        counts jump points. False expands every cell.
     Returns
     -------
     PlanResult
@@ -1047,7 +1083,8 @@ def clearance_astar(
                      needs_clearance=True)  # fmt: skip
     prepared = prepare(world, planner="clearance-astar", connectivity=connectivity,
                        corner_cutting=corner_cutting, heuristic=heuristic, g_weight=1.0,
-                       allow_inadmissible=False, penalty=pen)  # fmt: skip
+                       allow_inadmissible=False, penalty=pen,
+                       jump_points=jump_points)  # fmt: skip
     return _once(prepared, start, goal, max_expansions)
 
 
@@ -1070,6 +1107,7 @@ def warm_up() -> float:
     tiny[1, 1] = True
     for planner in (astar, dijkstra, greedy_best_first, bfs, clearance_astar):
         planner(tiny, (0, 0), (2, 2))
+    astar(tiny, (0, 0), (2, 2), jump_points=False)
     clearance_astar(tiny, (0, 0), (2, 2), penalty="priority")
     seed_clearance_astar(tiny, (0, 0), (2, 2), weight=1.0)
     return time.perf_counter() - t0
