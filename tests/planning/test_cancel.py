@@ -1,7 +1,7 @@
 """A search stops when its ``cancel`` event is set: before it starts, or mid-search.
 
 Each of the four kernels is covered: BFS, jump point search (``astar``,
-``dijkstra``), the radix-heap A* (the same with ``jump_points=False``) and the
+``dijkstra``), the radix-heap A* (the same with ``jump_points="off"``) and the
 best-first heap (``clearance-astar``, ``gbfs``). The map is 3000² with a wall
 across it and one gap at the far end, so a search from one side to the other has
 millions of expansions to do; jump point search, which crosses open space in a
@@ -26,7 +26,7 @@ SIZE = 3000
 START = (0, 0)
 GOAL = (SIZE - 1, 0)
 
-# planner name ("/cells": jump_points=False) -> the kernel it runs (checked, so each
+# planner name ("/cells": jump_points="off") -> the kernel it runs (checked, so each
 # kernel stays covered)
 KERNELS = {
     "bfs": "bfs",
@@ -60,8 +60,10 @@ def cluttered() -> NDArray[np.bool_]:
 def planner(name: str) -> GridPlanner:
     base, _, variant = name.partition("/")
     if variant == "cells":
-        return GridPlanner(walled(), base, jump_points=False)
-    return GridPlanner(cluttered() if KERNELS[name] == "jps" else walled(), base)
+        return GridPlanner(walled(), base, jump_points="off")
+    if KERNELS[name] == "jps":  # forced: auto leaves random clutter to the cell kernel
+        return GridPlanner(cluttered(), base, jump_points="on")
+    return GridPlanner(walled(), base)
 
 
 @pytest.mark.parametrize("name", sorted(KERNELS))

@@ -9,6 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from clearnav.errors import ParameterError
 from clearnav.grid import ClearanceParams, OccupancyGrid, navigation_map
 from clearnav.planning import GridPlanner, PlanStatus, SearchParams, astar, plan
 from tests.support.oracles import dijkstra_cost, path_is_legal
@@ -22,8 +23,8 @@ def test_jps_cost_equals_astar_and_the_oracle(
     case: tuple[np.ndarray, tuple[int, int], tuple[int, int]], heuristic: str
 ) -> None:
     grid, start, goal = case
-    jps = astar(grid, start, goal, heuristic=heuristic, jump_points=True)  # type: ignore[arg-type]
-    cells = astar(grid, start, goal, heuristic=heuristic, jump_points=False)  # type: ignore[arg-type]
+    jps = astar(grid, start, goal, heuristic=heuristic, jump_points="on")  # type: ignore[arg-type]
+    cells = astar(grid, start, goal, heuristic=heuristic, jump_points="off")  # type: ignore[arg-type]
     expected = dijkstra_cost(grid, start, goal, connectivity=8, corner_cutting=False)
     if math.isinf(expected):
         assert jps.status is cells.status is PlanStatus.NO_PATH
@@ -46,9 +47,9 @@ def test_jps_keeps_a_clearance_floor_with_the_same_cost(
     passable = nav.passable
     if not (passable[start[1], start[0]] and passable[goal[1], goal[0]]):
         return
-    jps = plan(nav, start, goal, search=SearchParams(planner="astar"))
-    cells = plan(nav, start, goal, search=SearchParams(planner="astar", jump_points=False))
-    dij = plan(nav, start, goal, search=SearchParams(planner="dijkstra"))
+    jps = plan(nav, start, goal, search=SearchParams(planner="astar", jump_points="on"))
+    cells = plan(nav, start, goal, search=SearchParams(planner="astar", jump_points="off"))
+    dij = plan(nav, start, goal, search=SearchParams(planner="dijkstra", jump_points="on"))
     expected = dijkstra_cost(~passable, start, goal, connectivity=8, corner_cutting=False)
     assert jps.status is cells.status is dij.status
     if math.isinf(expected):
@@ -67,12 +68,18 @@ def test_jps_is_chosen_where_it_applies_and_can_be_turned_off() -> None:
     assert kernel(planner="astar") == "jps"
     assert kernel(planner="dijkstra") == "jps"
     assert kernel(planner="clearance-astar", weight=0.0) == "jps"
-    assert kernel(planner="astar", jump_points=False) == "monotone"
+    assert kernel(planner="astar", jump_points="off") == "monotone"
     assert kernel(planner="astar", connectivity=4) == "monotone"
     assert kernel(planner="astar", corner_cutting=True) == "monotone"
     assert kernel(planner="clearance-astar", weight=8.0) == "best_first"
+    # auto leaves random clutter (free runs of ~5 cells) to the cell-by-cell kernel.
+    clutter = np.random.default_rng(3).random((200, 200)) < 0.2
+    assert GridPlanner(clutter, "astar")._prepared.kernel == "monotone"
+    assert GridPlanner(clutter, "astar", jump_points="on")._prepared.kernel == "jps"
+    with pytest.raises(ParameterError, match="jump_points"):
+        GridPlanner(grid, "astar", jump_points=True)  # type: ignore[arg-type]
     a = astar(grid, (0, 15), (29, 15))
-    b = astar(grid, (0, 15), (29, 15), jump_points=False)
+    b = astar(grid, (0, 15), (29, 15), jump_points="off")
     assert a.cost == pytest.approx(b.cost, abs=1e-9) and a.expansions < b.expansions / 5
 
 

@@ -59,7 +59,7 @@ def _configs(grid: np.ndarray) -> dict[str, Planner]:
         return with_options(astar, unknown="obstacle", corner_cutting=False, **kw)
 
     def a_cells(**kw: object) -> Planner:  # every cell expanded: the radix-heap kernel
-        return a(jump_points=False, **kw)
+        return a(jump_points="off", **kw)
 
     def ca(**kw: object) -> Planner:
         return with_options(clearance_astar, clearance=clr, unknown="obstacle", **kw)
@@ -68,15 +68,15 @@ def _configs(grid: np.ndarray) -> dict[str, Planner]:
         return with_options(seed_clearance_astar, clearance=seed_clr, **kw)
 
     plain = {"unknown": "obstacle", "corner_cutting": False}
-    cells = {**plain, "jump_points": False}
+    cells = {**plain, "jump_points": "off"}
     return {
         "astar8": a_cells(connectivity=8, heuristic="octile"),
-        "astar8_jps": a(connectivity=8, heuristic="octile", jump_points=True),
-        "astar8_jps_euclid": a(connectivity=8, heuristic="euclidean", jump_points=True),
+        "astar8_jps": a(connectivity=8, heuristic="octile", jump_points="on"),
+        "astar8_jps_euclid": a(connectivity=8, heuristic="euclidean", jump_points="on"),
         "astar8_jps_budget": a(
-            connectivity=8, heuristic="octile", max_expansions=10, jump_points=True
+            connectivity=8, heuristic="octile", max_expansions=10, jump_points="on"
         ),
-        "dijkstra8_jps": with_options(dijkstra, connectivity=8, jump_points=True, **plain),
+        "dijkstra8_jps": with_options(dijkstra, connectivity=8, jump_points="on", **plain),
         "astar8_cut": with_options(
             astar, connectivity=8, corner_cutting=True, heuristic="octile", unknown="obstacle"
         ),

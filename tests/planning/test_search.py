@@ -44,7 +44,7 @@ WALL = draw(
 
 
 def test_astar_goes_round_the_wall_without_cutting_corners() -> None:
-    r = astar(WALL, (0, 2), (4, 2), jump_points=False)
+    r = astar(WALL, (0, 2), (4, 2), jump_points="off")
     assert r.status is PlanStatus.FOUND
     # Diagonals past the wall's ends are refused; ties go the deterministic way.
     assert r.path_cells.tolist() == [[0, 2], [1, 3], [1, 4], [2, 4], [3, 4], [4, 3], [4, 2]]
@@ -121,7 +121,7 @@ def test_no_path_is_a_status_not_an_error() -> None:
 
 def test_expansion_budget_stops_the_search() -> None:
     grid = np.zeros((50, 50), bool)
-    r = dijkstra(grid, (0, 0), (49, 49), max_expansions=10, jump_points=False)
+    r = dijkstra(grid, (0, 0), (49, 49), max_expansions=10, jump_points="off")
     assert r.status is PlanStatus.EXPANSION_LIMIT
     assert r.expansions == 10
     assert bfs(grid, (0, 0), (49, 49), max_expansions=5).status is PlanStatus.EXPANSION_LIMIT
@@ -324,12 +324,12 @@ def test_golden_expansions_are_stable() -> None:
     rng = np.random.default_rng(7)
     grid = rng.random((64, 64)) < 0.25
     grid[0, 0] = grid[63, 63] = False
-    r = astar(grid, (0, 0), (63, 63), jump_points=False)
-    d = dijkstra(grid, (0, 0), (63, 63), jump_points=False)
+    r = astar(grid, (0, 0), (63, 63), jump_points="off")
+    d = dijkstra(grid, (0, 0), (63, 63), jump_points="off")
     assert r.cost == pytest.approx(d.cost)
     assert (r.expansions, len(r.path_cells)) == GOLDEN_ASTAR
     assert r.expansions < d.expansions
-    jps = astar(grid, (0, 0), (63, 63))
+    jps = astar(grid, (0, 0), (63, 63), jump_points="on")
     assert jps.cost == pytest.approx(r.cost) and (jps.expansions, len(jps.path_cells)) == (558, 92)
 
 

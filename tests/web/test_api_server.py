@@ -96,7 +96,7 @@ def test_a_plan_past_the_time_limit_is_a_503_and_its_search_is_stopped(
     monkeypatch.setattr(web_app, "plan_json", timed)
     client = TestClient(create_app(tmp_path, limits=Limits(plan_time_s=0.2)))
     body = {"map": "dir:big", "start": [0, 0], "goal": [1999, 1999], "cells": True,
-            "params": {"planner": "dijkstra", "jump_points": False}}  # fmt: skip
+            "params": {"planner": "dijkstra", "jump_points": "off"}}  # fmt: skip
     r = client.post("/api/plan", json=body)
     answered = time.monotonic()
     assert r.status_code == 503 and "limit of 0.2 s" in r.json()["error"]

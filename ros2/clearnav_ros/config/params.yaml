@@ -20,8 +20,8 @@ clearnav_planner:
     heuristic: ''
     # search budget; running out is a status, not an error (>= 1); default: no limit
     max_expansions: 0
-    # jump point search wherever it gives the same optimal cost: uniform step costs (A*, Dijkstra, Clearance A* at λ = 0) on 8 neighbours without corner cutting; --no-jump-points expands every cell, as plain A*; default: on
-    jump_points: true
+    # jump point search, for uniform step costs (A*, Dijkstra, Clearance A* at λ = 0) on 8 neighbours without corner cutting, with the same optimal cost: auto where it pays off (free runs of 5 cells or more on average: rooms, corridors, game maps; not random clutter), on wherever it applies, off to expand every cell; default: auto
+    jump_points: auto
     # seed: the paper's planner bit for bit (Manhattan clearance, f-only penalty, open border, unknown free); reproduces its results table; default: clearnav's planners
     compat: ''
     # penalty weight λ of Clearance A* (the paper's recommended 8) (in [0, 1e+06]); default: 8

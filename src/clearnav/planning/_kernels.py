@@ -601,6 +601,27 @@ def seed_search(
 
 
 @njit(cache=True)
+def trace_path_world(
+    parent: np.ndarray, goal: int, width_p: int, origin_x: float, origin_y: float, res: float
+) -> tuple[np.ndarray, np.ndarray, int]:
+    """:func:`trace_path`, the cells' centres in metres and the number of diagonal steps.
+
+    One pass instead of three NumPy ones: a short query on a small map spent more
+    time building its result than searching.
+    """
+    path = trace_path(parent, goal, width_p)
+    n = path.shape[0]
+    world = np.empty((n, 2), np.float64)
+    diagonal = 0
+    for i in range(n):
+        world[i, 0] = origin_x + (path[i, 0] + 0.5) * res
+        world[i, 1] = origin_y + (path[i, 1] + 0.5) * res
+        if i > 0 and path[i, 0] != path[i - 1, 0] and path[i, 1] != path[i - 1, 1]:
+            diagonal += 1
+    return path, world, diagonal
+
+
+@njit(cache=True)
 def trace_path(parent: np.ndarray, goal: int, width_p: int) -> np.ndarray:
     """(N, 2) int64 cells [x, y] (unpadded) from the start to ``goal``."""
     n = 1

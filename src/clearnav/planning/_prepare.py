@@ -66,6 +66,8 @@ def as_grid(grid: OccupancyGrid | ArrayLike) -> OccupancyGrid:
 
 def as_cell(name: str, value: object) -> Cell:
     """Validate an ``(x, y)`` pair of integers."""
+    if type(value) is tuple and len(value) == 2 and type(value[0]) is int and type(value[1]) is int:
+        return (value[0], value[1])  # the common case, without the general checks below
     if isinstance(value, str | bytes) or not isinstance(value, Sequence | np.ndarray):
         raise ParameterError(f"{name} must be an (x, y) pair of integers, got {value!r}")
     items = list(value)
@@ -243,14 +245,18 @@ def make_result(
 ) -> PlanResult:
     status = _STATUS[status_code]
     if status is PlanStatus.FOUND:
-        path = _kernels.trace_path(parent, goal_flat, width_p)
+        path, world, diagonal = _kernels.trace_path_world(
+            parent, goal_flat, width_p, grid.origin_x_m, grid.origin_y_m, grid.resolution_m
+        )
+        # As path_length_cells counts it: straight steps + diagonal ones × √2.
+        length = (len(path) - 1 - diagonal) + diagonal * SQRT2
     else:
         path = np.empty((0, 2), dtype=np.int64)
+        world = np.empty((0, 2), dtype=np.float64)
         cost = math.inf
+        length = math.inf
     time_ms = (time.perf_counter() - started) * 1e3 + extra_ms
-    length = path_length_cells(path) if status is PlanStatus.FOUND else math.inf
     path.setflags(write=False)
-    world = grid.cells_to_world(path)
     world.setflags(write=False)
     return PlanResult(
         status=status,

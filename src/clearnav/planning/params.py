@@ -8,12 +8,14 @@ from typing import Literal
 from clearnav.params import check, param
 from clearnav.planning.heuristics import Connectivity, HeuristicName
 
-__all__ = ["PENALTY_MODES", "PLANNER_NAMES", "PenaltyMode", "PenaltyParams", "PlannerName",
-           "SearchParams"]  # fmt: skip
+__all__ = ["JUMP_POINTS", "PENALTY_MODES", "PLANNER_NAMES", "JumpPoints", "PenaltyMode",
+           "PenaltyParams", "PlannerName", "SearchParams"]  # fmt: skip
 
 PenaltyMode = Literal["path", "priority", "inflation"]
 PENALTY_MODES: tuple[PenaltyMode, ...] = ("path", "priority", "inflation")
 PlannerName = Literal["clearance-astar", "astar", "dijkstra", "bfs", "gbfs"]
+JumpPoints = Literal["auto", "on", "off"]
+JUMP_POINTS: tuple[JumpPoints, ...] = ("auto", "on", "off")
 PLANNER_NAMES: tuple[PlannerName, ...] = ("clearance-astar", "astar", "dijkstra", "bfs", "gbfs")
 
 
@@ -91,11 +93,12 @@ class SearchParams:
         None, ge=1, metavar="N", help="search budget; running out is a status, not an error",
         none_means="no limit",
     )  # fmt: skip
-    jump_points: bool = param(
-        True,
-        help="jump point search wherever it gives the same optimal cost: uniform step costs "
-        "(A*, Dijkstra, Clearance A* at λ = 0) on 8 neighbours without corner cutting; "
-        "--no-jump-points expands every cell, as plain A*",
+    jump_points: JumpPoints = param(
+        "auto",
+        help="jump point search, for uniform step costs (A*, Dijkstra, Clearance A* at λ = 0) "
+        "on 8 neighbours without corner cutting, with the same optimal cost: auto where it "
+        "pays off (everywhere but random clutter, whose scattered single obstacles stop "
+        "every jump), on wherever it applies, off to expand every cell",
     )
     compat: Literal["seed"] | None = param(
         None,

@@ -19,7 +19,13 @@ from clearnav.grid.clearance import ClearanceMap, Metric
 from clearnav.grid.navmap import NavigationMap
 from clearnav.grid.occupancy import OccupancyGrid, UnknownPolicy
 from clearnav.planning.heuristics import Connectivity, HeuristicName
-from clearnav.planning.params import PenaltyMode, PenaltyParams, PlannerName, SearchParams
+from clearnav.planning.params import (
+    JumpPoints,
+    PenaltyMode,
+    PenaltyParams,
+    PlannerName,
+    SearchParams,
+)
 from clearnav.planning.result import PlanResult
 from clearnav.planning.search import (
     CancelEvent,
@@ -170,7 +176,7 @@ class GridPlanner:
         heuristic: HeuristicName | None = None,
         unknown: UnknownPolicy | None = None,
         allow_inadmissible: bool = False,
-        jump_points: bool = SearchParams.jump_points,
+        jump_points: JumpPoints = SearchParams.jump_points,
     ) -> None:
         info = planner_info(planner)
         pen: PenaltyParams | None = None

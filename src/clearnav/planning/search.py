@@ -66,7 +66,13 @@ from clearnav.planning.heuristics import (
     heuristic_code,
     is_admissible,
 )
-from clearnav.planning.params import PenaltyMode, PenaltyParams, SearchParams
+from clearnav.planning.params import (
+    JUMP_POINTS,
+    JumpPoints,
+    PenaltyMode,
+    PenaltyParams,
+    SearchParams,
+)
 from clearnav.planning.result import PlanResult
 
 __all__ = [
@@ -416,6 +422,36 @@ class _Watcher:
         self._thread.join()
 
 
+# "auto" runs jump point search unless the blocked cells (after the clearance
+# floor) lie scattered: their runs along rows and columns averaging under this many
+# cells is random clutter, where a jump stops every few cells and the radix-heap
+# kernel wins. Measured (benchmarks/bench_jps.py, per query): random 5-40 %
+# clutter has runs of 1.05-1.67 cells and jump point search loses up to 1.3x
+# there (2048², 20 %); every MovingAI suite (mazes, rooms, warehouse, game maps:
+# runs of 1.9-58 cells) gains 1.1-14x.
+JPS_MIN_BLOCKED_RUN = 1.5
+
+
+def mean_blocked_run(passable: NDArray[np.uint8], width_p: int) -> float:
+    """Mean length of the runs of blocked cells along the rows and columns of a map.
+
+    ``passable`` is the padded flat mask (its ring is left out). Sampled on at most
+    about 256 rows and 256 columns, so it costs well under the search it decides
+    about. ``inf`` when nothing is blocked.
+    """
+    grid = passable.reshape(-1, width_p)[1:-1, 1:-1] == 0
+    rows = grid[:: max(1, grid.shape[0] // 256)]
+    cols = grid[:, :: max(1, grid.shape[1] // 256)].T
+    blocked = 0
+    starts = 0
+    for lines in (rows, cols):
+        blocked += int(np.count_nonzero(lines))
+        starts += int(np.count_nonzero(lines[:, 0])) + int(
+            np.count_nonzero(lines[:, 1:] & ~lines[:, :-1])
+        )
+    return blocked / starts if starts else math.inf
+
+
 def prepare(
     world: World,
     *,
@@ -427,15 +463,14 @@ def prepare(
     allow_inadmissible: bool,
     penalty: PenaltyParams | None = None,
     bfs: bool = False,
-    jump_points: bool = SearchParams.jump_points,
+    jump_points: JumpPoints = SearchParams.jump_points,
 ) -> _Prepared:
     """Build the padded search arrays of one planner configuration on one world."""
     started = time.perf_counter()
     conn = check_connectivity(connectivity)
     if not isinstance(corner_cutting, bool):
         raise ParameterError(f"corner_cutting must be True or False, got {corner_cutting!r}")
-    if not isinstance(jump_points, bool):
-        raise ParameterError(f"jump_points must be True or False, got {jump_points!r}")
+    _validate.choice("jump_points", jump_points, JUMP_POINTS)
     h_name: HeuristicName = default_heuristic(conn) if heuristic is None else heuristic
     h_code = heuristic_code(h_name)
     admissible = is_admissible(h_name, conn)
@@ -464,7 +499,11 @@ def prepare(
     else:
         kernel = "best_first"
     cut = corner_cutting and not world.guard_corners
-    if kernel == "monotone" and jump_points and conn == 8 and not cut:
+    applies = kernel == "monotone" and jump_points != "off" and conn == 8 and not cut
+    width_p = world.grid.width + 2
+    if applies and (
+        jump_points == "on" or mean_blocked_run(world.passable, width_p) >= JPS_MIN_BLOCKED_RUN
+    ):
         # The same optimal cost from far fewer expansions: only jump points are queued.
         kernel = "jps"
     n = shape[0] * shape[1]
@@ -579,7 +618,7 @@ def astar(
     min_clearance: float | None = None,
     max_expansions: int | None = None,
     allow_inadmissible: bool = False,
-    jump_points: bool = SearchParams.jump_points,
+    jump_points: JumpPoints = SearchParams.jump_points,
 ) -> PlanResult:
     """Shortest path by A* (straight step 1, diagonal √2).
 
@@ -621,11 +660,13 @@ def astar(
     allow_inadmissible : bool, default False
         Accept an inadmissible heuristic (manhattan on 8 neighbours), giving up
         the shortest-path guarantee.
-    jump_points : bool, default True
+    jump_points : {"auto", "on", "off"}, default "auto"
         Search over jump points (Harabor and Grastien 2011) where that gives the same
         optimal cost: uniform step costs on 8 neighbours without corner cutting.
-        Ties between equally short paths may then fall another way; ``expansions``
-        counts jump points. False expands every cell.
+        ``"auto"`` does so where it pays off (everywhere but on random clutter, whose
+        blocked cells lie scattered and where the cell-by-cell kernel is faster),
+        ``"on"`` wherever it applies, ``"off"`` never. Ties between equally short
+        paths may then fall another way; ``expansions`` counts jump points.
 
     Returns
     -------
@@ -668,8 +709,9 @@ def astar(
     ('found', 6.8284)
     >>> result.path_cells.tolist()  # no corner cutting past the wall's ends
     [[0, 2], [1, 1], [1, 0], [2, 0], [3, 0], [4, 1], [4, 2]]
-    >>> result.expansions, astar(grid, (0, 2), (4, 2), jump_points=False).expansions
-    (7, 14)
+    >>> cells = astar(grid, (0, 2), (4, 2), jump_points="off")  # every cell expanded
+    >>> round(cells.cost, 4), result.expansions, cells.expansions
+    (6.8284, 7, 14)
     """
     world = world_of(grid, unknown=unknown, min_clearance=min_clearance)
     prepared = prepare(world, planner="astar", connectivity=connectivity,
@@ -689,7 +731,7 @@ def dijkstra(
     unknown: UnknownPolicy | None = None,
     min_clearance: float | None = None,
     max_expansions: int | None = None,
-    jump_points: bool = SearchParams.jump_points,
+    jump_points: JumpPoints = SearchParams.jump_points,
 ) -> PlanResult:
     """Shortest path by Dijkstra's algorithm (uniform-cost search, no heuristic).
 
@@ -721,11 +763,13 @@ def dijkstra(
         Stop with ``PlanStatus.EXPANSION_LIMIT`` after this many expansions (> 0);
         None (the default) for no limit.
 
-    jump_points : bool, default True
+    jump_points : {"auto", "on", "off"}, default "auto"
         Search over jump points (Harabor and Grastien 2011) where that gives the same
         optimal cost: uniform step costs on 8 neighbours without corner cutting.
-        Ties between equally short paths may then fall another way; ``expansions``
-        counts jump points. False expands every cell.
+        ``"auto"`` does so where it pays off (everywhere but on random clutter, whose
+        blocked cells lie scattered and where the cell-by-cell kernel is faster),
+        ``"on"`` wherever it applies, ``"off"`` never. Ties between equally short
+        paths may then fall another way; ``expansions`` counts jump points.
     Returns
     -------
     PlanResult
@@ -968,7 +1012,7 @@ def clearance_astar(
     heuristic: HeuristicName | None = None,
     unknown: UnknownPolicy | None = None,
     max_expansions: int | None = None,
-    jump_points: bool = SearchParams.jump_points,
+    jump_points: JumpPoints = SearchParams.jump_points,
 ) -> PlanResult:
     """Clearance A*: A* that keeps away from obstacles.
 
@@ -1031,11 +1075,13 @@ def clearance_astar(
     a plain grid's world; a navigation map already fixes them, so giving any of
     them with one is an error.
 
-    jump_points : bool, default True
+    jump_points : {"auto", "on", "off"}, default "auto"
         Search over jump points (Harabor and Grastien 2011) where that gives the same
         optimal cost: uniform step costs on 8 neighbours without corner cutting (here: λ = 0).
-        Ties between equally short paths may then fall another way; ``expansions``
-        counts jump points. False expands every cell.
+        ``"auto"`` does so where it pays off (everywhere but on random clutter, whose
+        blocked cells lie scattered and where the cell-by-cell kernel is faster),
+        ``"on"`` wherever it applies, ``"off"`` never. Ties between equally short
+        paths may then fall another way; ``expansions`` counts jump points.
     Returns
     -------
     PlanResult
@@ -1107,7 +1153,8 @@ def warm_up() -> float:
     tiny[1, 1] = True
     for planner in (astar, dijkstra, greedy_best_first, bfs, clearance_astar):
         planner(tiny, (0, 0), (2, 2))
-    astar(tiny, (0, 0), (2, 2), jump_points=False)
+    astar(tiny, (0, 0), (2, 2), jump_points="on")
+    astar(tiny, (0, 0), (2, 2), jump_points="off")
     clearance_astar(tiny, (0, 0), (2, 2), penalty="priority")
     seed_clearance_astar(tiny, (0, 0), (2, 2), weight=1.0)
     return time.perf_counter() - t0
