@@ -22,6 +22,7 @@ import bench_astar_peers
 import bench_clearance_ratio
 import bench_compile
 import bench_heapq_baseline
+import bench_jps
 import bench_memory
 import bench_open_world
 from _common import REPO_ROOT, checks_table, machine_info
@@ -29,6 +30,7 @@ from _common import REPO_ROOT, checks_table, machine_info
 BENCHMARKS: tuple[tuple[str, Callable[[], dict[str, Any]]], ...] = (
     ("astar_peers", bench_astar_peers.run),
     ("heapq_baseline", bench_heapq_baseline.run),
+    ("jps", bench_jps.run),
     ("clearance_ratio", bench_clearance_ratio.run),
     ("open_world", bench_open_world.run),
     ("memory", bench_memory.run),
