@@ -41,3 +41,16 @@ def test_same_cost_peers_agree_on_a_small_map() -> None:
     result = run(PeersConfig(size_cells=48, repeats=1))
     assert result["peers"]["tcod"]["rel_diff_path_length"] < 1e-9
     assert result["peers"]["csgraph"]["rel_diff_cost"] < 1e-9
+
+
+def test_jps_benchmark_runs_without_data_and_checks_costs(tmp_path: Path) -> None:
+    pytest.importorskip("pyastar2d")
+    from bench_jps import JpsConfig, run
+
+    result = run(JpsConfig(data=tmp_path / "absent", random_size_cells=64, random_repeats=1))
+    assert result["suites"] == [] and result["data"].startswith("absent")
+    r = result["random"]
+    assert r["cost_difference"] < 1e-9 and r["expansions_jps"] <= r["expansions_cells"]
+    assert [c["target"] for c in result["checks"]] == [
+        "2048² random: A* (auto) time / cell-by-cell time"
+    ]
