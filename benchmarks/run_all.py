@@ -25,6 +25,7 @@ import bench_heapq_baseline
 import bench_jps
 import bench_memory
 import bench_open_world
+import bench_replan
 from _common import REPO_ROOT, checks_table, machine_info
 
 BENCHMARKS: tuple[tuple[str, Callable[[], dict[str, Any]]], ...] = (
@@ -33,6 +34,7 @@ BENCHMARKS: tuple[tuple[str, Callable[[], dict[str, Any]]], ...] = (
     ("jps", bench_jps.run),
     ("clearance_ratio", bench_clearance_ratio.run),
     ("open_world", bench_open_world.run),
+    ("replan", bench_replan.run),
     ("memory", bench_memory.run),
     ("compile", bench_compile.run),
 )

@@ -835,3 +835,121 @@ def _link_cells(parent: np.ndarray, goal: int, width_p: int) -> None:
             c -= step
         parent[node] = p
         node = p
+
+
+# -- Cost-to-go fields (replanning to the same goal) --------------------------------
+
+
+@njit(cache=True, nogil=True)
+def cost_to_go(
+    passable: np.ndarray,
+    step_mult: np.ndarray,
+    goal: int,
+    offsets: np.ndarray,
+    step_len: np.ndarray,
+    corner_a: np.ndarray,
+    corner_b: np.ndarray,
+    dist: np.ndarray,
+    counter: np.ndarray,
+) -> int:
+    """Exact cost from every cell to ``goal``: Dijkstra backwards over the reversed moves.
+
+    A move from u into v costs ``step_len[k] * step_mult[v]`` (the cell entered;
+    ``step_mult`` of length 0 means 1), so the costs are directed and the search
+    relaxes u from v with v's multiplier. ``dist`` must be filled with +inf; cells
+    that cannot reach the goal keep it. A binary heap with duplicate entries (stale
+    ones skipped). ``counter`` as for :func:`best_first_search` (its stop flag ends
+    the field early, returning STATUS_CANCELLED). Returns a status code.
+    """
+    heap_node = np.empty(1024, np.int32)
+    heap_key = np.empty(1024, np.float64)
+    heap_tie = np.empty(1024, np.float64)
+    no_index = np.empty(0, np.int32)
+    n_off = offsets.shape[0]
+    use_mult = step_mult.shape[0] > 0
+    dist[goal] = 0.0
+    _heap_push(heap_node, heap_key, heap_tie, no_index, 0, goal, 0.0, 0.0)
+    size = 1
+    settled = 0
+    while size > 0:
+        size -= 1
+        d = heap_key[0]
+        v = _heap_pop(heap_node, heap_key, heap_tie, no_index, size)
+        if d > dist[v]:
+            continue  # a stale entry
+        settled += 1
+        if (settled & _PROGRESS_MASK) == 0:
+            counter[0] = settled
+            if counter[1] != 0:
+                return STATUS_CANCELLED
+        enter = step_mult[v] if use_mult else 1.0
+        for k in range(n_off):
+            u = v - offsets[k]  # the move k from u lands on v
+            if passable[u] == 0:
+                continue
+            ca = corner_a[k]
+            if ca != 0 and (passable[u + ca] == 0 or passable[u + corner_b[k]] == 0):
+                continue
+            nd = d + step_len[k] * enter
+            if nd < dist[u]:
+                dist[u] = nd
+                if size == heap_node.shape[0]:
+                    heap_node, heap_key, heap_tie = _heap_grown(heap_node, heap_key, heap_tie, size)
+                _heap_push(heap_node, heap_key, heap_tie, no_index, size, u, nd, 0.0)
+                size += 1
+    counter[0] = settled
+    return STATUS_FOUND
+
+
+@njit(cache=True, nogil=True)
+def follow_cost_to_go(
+    passable: np.ndarray,
+    step_mult: np.ndarray,
+    dist: np.ndarray,
+    start: int,
+    goal: int,
+    offsets: np.ndarray,
+    step_len: np.ndarray,
+    corner_a: np.ndarray,
+    corner_b: np.ndarray,
+    parent: np.ndarray,
+) -> tuple[int, int, float]:
+    """Walk from ``start`` down a :func:`cost_to_go` field to its goal, linking ``parent``.
+
+    Each step takes the legal move minimising its cost plus the cost-to-go of the
+    cell it enters (the first such move on ties): an optimal path, found in
+    O(path length). Returns (status, steps, cost).
+    """
+    if dist[start] == np.inf:
+        return STATUS_NO_PATH, 0, np.inf
+    use_mult = step_mult.shape[0] > 0
+    n_off = offsets.shape[0]
+    parent[start] = -1
+    node = start
+    steps = 0
+    cost = 0.0
+    limit = dist.shape[0]
+    while node != goal:
+        best = np.inf
+        best_nb = -1
+        best_step = 0.0
+        for k in range(n_off):
+            nb = node + offsets[k]
+            if passable[nb] == 0 or dist[nb] == np.inf:
+                continue
+            ca = corner_a[k]
+            if ca != 0 and (passable[node + ca] == 0 or passable[node + corner_b[k]] == 0):
+                continue
+            step = step_len[k] * (step_mult[nb] if use_mult else 1.0)
+            total = step + dist[nb]
+            if total < best:
+                best = total
+                best_nb = nb
+                best_step = step
+        if best_nb == -1 or steps >= limit:
+            return STATUS_NO_PATH, steps, np.inf  # cannot happen on a consistent field
+        parent[best_nb] = node
+        node = best_nb
+        cost += best_step
+        steps += 1
+    return STATUS_FOUND, steps, cost

@@ -29,6 +29,7 @@ from clearnav.planning.params import (
 from clearnav.planning.result import PlanResult
 from clearnav.planning.search import (
     CancelEvent,
+    GoalField,
     GridInput,
     _Prepared,
     _Workspace,
@@ -143,6 +144,12 @@ class GridPlanner:
     arrays once; :meth:`plan` then runs one query. Each result equals the one-shot
     function's, with ``time_ms`` counting the query alone (``prep_ms`` holds the
     rest). Options a planner does not take (``weight`` for A*) are refused.
+
+    Replanning to the same goal is cheap: the second query to a goal computes its
+    exact cost-to-go once (a backward Dijkstra, 8 bytes per cell, one goal kept),
+    and every later query to it, from any start, walks down that field in
+    O(path length) with the same optimal cost (``cache_goal=False`` turns it off;
+    queries with ``max_expansions`` and the priority penalty never use it).
     ``inflation_radius``, ``cost_scaling_factor`` and ``cost_travel_multiplier``
     (default: :class:`~clearnav.planning.PenaltyParams`'s, Nav2's) are read by
     ``penalty="inflation"`` only.
@@ -177,6 +184,7 @@ class GridPlanner:
         unknown: UnknownPolicy | None = None,
         allow_inadmissible: bool = False,
         jump_points: JumpPoints = SearchParams.jump_points,
+        cache_goal: bool = True,
     ) -> None:
         info = planner_info(planner)
         pen: PenaltyParams | None = None
@@ -217,6 +225,7 @@ class GridPlanner:
             jump_points=jump_points,
         )
         self._workspace = _Workspace(self._prepared.passable.shape[0])
+        self._field = GoalField() if cache_goal else None
         self._penalty = pen
         self.planner = info.name
 
@@ -357,7 +366,7 @@ class GridPlanner:
             ``start`` or ``goal`` is below the clearance floor.
         """
         return self._prepared.run(start, goal, max_expansions, 0.0, self._workspace, progress,
-                                  cancel)  # fmt: skip
+                                  cancel, self._field)  # fmt: skip
 
 
 def _refuse(info: PlannerInfo, **given: object) -> None:

@@ -235,6 +235,25 @@ class _Workspace:
         return np.empty(self.n, dtype=np.uint8)
 
 
+class GoalField:
+    """The exact cost-to-go of a planner's last goal, kept for replanning to it.
+
+    Set up empty; a query to a new goal only remembers the goal, a second query
+    to it computes ``dist`` (float64 per padded cell, +inf where the goal cannot be
+    reached), later ones walk down it. One goal at a time, so its memory is
+    bounded by 8 bytes per cell.
+    """
+
+    def __init__(self) -> None:
+        self.goal = -1
+        self.dist: NDArray[np.float64] | None = None
+
+    def reset(self, goal: int) -> None:
+        """Forget the field; ``goal`` is the one asked for now."""
+        self.goal = goal
+        self.dist = None
+
+
 @dataclass(frozen=True, eq=False)
 class _Prepared:
     """Everything a search needs that depends on the map and options, not the query."""
@@ -261,8 +280,14 @@ class _Prepared:
         workspace: _Workspace | None = None,
         progress: ProgressCallback | None = None,
         cancel: CancelEvent | None = None,
+        field: GoalField | None = None,
     ) -> PlanResult:
         """One query; ``extra_ms`` (the preparation, for one-shot calls) is added to time_ms.
+
+        ``field`` (a planner's :class:`GoalField`) reuses the exact cost-to-go of a
+        goal asked for again: the second query to the same goal computes it once
+        (a backward Dijkstra over the map), every later one walks down it in
+        O(path length); a query without a budget only, on an optimal cost model.
 
         ``workspace`` lends the search arrays (reused between a planner's queries, so
         their pages are not faulted in again); without one they are allocated here.
@@ -284,11 +309,17 @@ class _Prepared:
         ws = workspace if workspace is not None else _Workspace(self.passable.shape[0])
         # [0]: expansions so far, written by the kernel; [1]: 1 asks it to stop.
         counter = np.zeros(2, dtype=np.int64)
+        use_field = (field is not None and max_expansions is None and self.optimal
+                     and self.prio_add.shape[0] == 0 and self.kernel != "bfs")  # fmt: skip
+        if use_field and field is not None and field.goal != t_flat:
+            field.reset(t_flat)
+            use_field = False
+        search = self._follow if use_field else self._search
         if progress is None and cancel is None:
-            status, expansions, cost = self._search(ws, s_flat, t_flat, budget, counter)
+            status, expansions, cost = search(ws, s_flat, t_flat, budget, counter, field)
         else:
             with _Watcher(counter, progress, cancel):
-                status, expansions, cost = self._search(ws, s_flat, t_flat, budget, counter)
+                status, expansions, cost = search(ws, s_flat, t_flat, budget, counter, field)
             if progress is not None:
                 progress(expansions, 0)
         result = make_result(
@@ -310,8 +341,52 @@ class _Prepared:
             return replace(result, cost=result.length_cells)
         return result
 
+    def _follow(
+        self,
+        ws: _Workspace,
+        s_flat: int,
+        t_flat: int,
+        budget: int,
+        counter: NDArray[np.int64],
+        field: GoalField | None,
+    ) -> tuple[int, int, float]:
+        """The query from the goal's cost-to-go field, computing the field first if need be.
+
+        ``expansions`` is the cells settled when the field was computed in this
+        query, else the steps walked.
+        """
+        if field is None:  # run() calls it with a field only
+            return self._search(ws, s_flat, t_flat, budget, counter)
+        settled = 0
+        if field.dist is None:
+            n = self.passable.shape[0]
+            check_memory(MemoryEstimate(f"the cost-to-go field of a {self.world.grid.width}x"
+                                        f"{self.world.grid.height} map", n, 8 * n))  # fmt: skip
+            dist = np.full(n, math.inf)
+            status = _kernels.cost_to_go(
+                passable=self.passable, step_mult=self.step_mult, goal=t_flat,
+                offsets=self.nb.offsets, step_len=self.nb.step_len, corner_a=self.nb.corner_a,
+                corner_b=self.nb.corner_b, dist=dist, counter=counter,
+            )  # fmt: skip
+            settled = int(counter[0])
+            if status != _kernels.STATUS_FOUND:
+                return status, settled, math.inf
+            field.dist = dist
+        status, steps, cost = _kernels.follow_cost_to_go(
+            passable=self.passable, step_mult=self.step_mult, dist=field.dist, start=s_flat,
+            goal=t_flat, offsets=self.nb.offsets, step_len=self.nb.step_len,
+            corner_a=self.nb.corner_a, corner_b=self.nb.corner_b, parent=ws.parent,
+        )  # fmt: skip
+        return status, settled or steps, cost
+
     def _search(
-        self, ws: _Workspace, s_flat: int, t_flat: int, budget: int, counter: NDArray[np.int64]
+        self,
+        ws: _Workspace,
+        s_flat: int,
+        t_flat: int,
+        budget: int,
+        counter: NDArray[np.int64],
+        field: GoalField | None = None,
     ) -> tuple[int, int, float]:
         """Run the kernel of this configuration: (status code, expansions, cost)."""
         width_p = self.world.grid.width + 2
