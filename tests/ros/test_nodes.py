@@ -267,7 +267,11 @@ def test_invalid_parameter_refused_valid_one_changes_the_next_plan(system: Syste
         got = msg_to_path(system.goal(*GOAL))
         _nav, plain = _core_path(START, GOAL, weight=0.0)
         _nav, penalised = _core_path(START, GOAL)
-        np.testing.assert_array_equal(got, plain.path_world_m)
+        # The planner's second query to this goal walks its cost-to-go field: a shortest
+        # path like the core's, though ties between equally short ones may fall otherwise.
+        length = float(np.hypot(*np.diff(got, axis=0).T).sum())
+        assert length == pytest.approx(plain.length_m, abs=1e-9)
+        np.testing.assert_array_equal(got[[0, -1]], plain.path_world_m[[0, -1]])
         assert got.shape != penalised.path_world_m.shape or not np.array_equal(
             got, penalised.path_world_m
         )
