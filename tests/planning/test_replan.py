@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import assume, given, settings
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from clearnav.grid import ClearanceParams, OccupancyGrid, navigation_map
+from clearnav.grid import OccupancyGrid, navigation_map
 from clearnav.planning import GridPlanner, PlanStatus
 from tests.support.oracles import path_is_legal
 from tests.support.strategies import grids_with_endpoints
@@ -25,7 +25,9 @@ CONFIGS = [
 @settings(max_examples=150, deadline=None)
 @given(grids_with_endpoints(max_side=20, max_density=0.35), st.sampled_from(range(len(CONFIGS))),
        st.integers(0, 2**32 - 1))  # fmt: skip
-def test_replans_equal_fresh_plans_in_cost(case, which, seed) -> None:  # type: ignore[no-untyped-def]
+def test_replans_equal_fresh_plans_in_cost(
+    case: tuple[np.ndarray, tuple[int, int], tuple[int, int]], which: int, seed: int
+) -> None:
     grid, start, goal = case
     options = CONFIGS[which]
     cached = GridPlanner(grid, **options)  # type: ignore[arg-type]
@@ -41,10 +43,8 @@ def test_replans_equal_fresh_plans_in_cost(case, which, seed) -> None:  # type: 
         assert a.status is b.status
         if a.found:
             assert a.cost == pytest.approx(b.cost, rel=1e-12, abs=1e-9)
-            assert a.length_cells == pytest.approx(a.path_cells.shape[0] and a.length_cells)
             assert tuple(a.path_cells[0]) == s and tuple(a.path_cells[-1]) == goal
             assert path_is_legal(grid, a.path_cells, conn, False)
-    assume(len(starts) > 1)
 
 
 def test_the_field_is_built_on_the_second_query_and_walked_after() -> None:
@@ -63,8 +63,12 @@ def test_the_field_is_built_on_the_second_query_and_walked_after() -> None:
     fresh = GridPlanner(nav, "clearance-astar", weight=8.0, cache_goal=False).plan((30, 30), goal)
     assert third.cost == pytest.approx(fresh.cost, rel=1e-12)
     # A new goal drops the field; a budget bypasses it.
-    assert p.plan((30, 30), (150, 100)).expansions == GridPlanner(
-        nav, "clearance-astar", weight=8.0, cache_goal=False).plan((30, 30), (150, 100)).expansions
+    assert (
+        p.plan((30, 30), (150, 100)).expansions
+        == GridPlanner(nav, "clearance-astar", weight=8.0, cache_goal=False)
+        .plan((30, 30), (150, 100))
+        .expansions
+    )
     limited = p.plan((30, 30), (150, 100), max_expansions=5)
     assert limited.status is PlanStatus.EXPANSION_LIMIT
 

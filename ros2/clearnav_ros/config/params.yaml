@@ -20,7 +20,7 @@ clearnav_planner:
     heuristic: ''
     # search budget; running out is a status, not an error (>= 1); default: no limit
     max_expansions: 0
-    # jump point search, for uniform step costs (A*, Dijkstra, Clearance A* at λ = 0) on 8 neighbours without corner cutting, with the same optimal cost: auto where it pays off (free runs of 5 cells or more on average: rooms, corridors, game maps; not random clutter), on wherever it applies, off to expand every cell; default: auto
+    # jump point search, for uniform step costs (A*, Dijkstra, Clearance A* at λ = 0) on 8 neighbours without corner cutting, with the same optimal cost: auto where it pays off (everywhere but random clutter, whose scattered single obstacles stop every jump), on wherever it applies, off to expand every cell; default: auto
     jump_points: auto
     # seed: the paper's planner bit for bit (Manhattan clearance, f-only penalty, open border, unknown free); reproduces its results table; default: clearnav's planners
     compat: ''
