@@ -23,6 +23,7 @@ import bench_clearance_ratio
 import bench_compile
 import bench_heapq_baseline
 import bench_jps
+import bench_landmarks
 import bench_memory
 import bench_open_world
 import bench_replan
@@ -33,6 +34,7 @@ BENCHMARKS: tuple[tuple[str, Callable[[], dict[str, Any]]], ...] = (
     ("heapq_baseline", bench_heapq_baseline.run),
     ("jps", bench_jps.run),
     ("clearance_ratio", bench_clearance_ratio.run),
+    ("landmarks", bench_landmarks.run),
     ("open_world", bench_open_world.run),
     ("replan", bench_replan.run),
     ("memory", bench_memory.run),

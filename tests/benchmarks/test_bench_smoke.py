@@ -54,3 +54,13 @@ def test_jps_benchmark_runs_without_data_and_checks_costs(tmp_path: Path) -> Non
     assert [c["target"] for c in result["checks"]] == [
         "2048² random: A* (auto) time / cell-by-cell time"
     ]
+
+
+def test_landmark_benchmark_compares_like_with_like() -> None:
+    from bench_landmarks import _compare
+
+    blocked = random_grid(48, 0.15, 3)
+    q = far_apart_query(blocked)
+    r = _compare(blocked, [(q.start, q.goal)], 1, weight=8.0)
+    assert r["max_rel_cost_difference"] < 1e-9 and r["queries"] == 1
+    assert r["mean_expansions"]["clr_lm"] <= r["mean_expansions"]["clr"]

@@ -203,6 +203,30 @@ def _heap_pop(
     return root
 
 
+@njit(cache=True, inline="always")
+def _landmark_bound(
+    node: int, lm_to: np.ndarray, lm_from: np.ndarray, goal_to: np.ndarray,
+    goal_from: np.ndarray,
+) -> float:  # fmt: skip
+    """ALT lower bound on the cost from ``node`` to the goal (Goldberg & Harrelson 2005).
+
+    By the triangle inequality on directed costs, d(n, t) >= d(n, L) - d(t, L) and
+    d(n, t) >= d(L, t) - d(L, n) for every landmark L; a term with an infinite
+    distance says nothing and is skipped. 0 when no term applies.
+    """
+    best = 0.0
+    for i in range(lm_to.shape[0]):
+        a = lm_to[i, node]
+        b = goal_to[i]
+        if a != np.inf and b != np.inf and a - b > best:
+            best = a - b
+        c = goal_from[i]
+        e = lm_from[i, node]
+        if c != np.inf and e != np.inf and c - e > best:
+            best = c - e
+    return best
+
+
 @njit(cache=True, nogil=True)
 def best_first_search(
     passable: np.ndarray,
@@ -225,8 +249,15 @@ def best_first_search(
     parent: np.ndarray,
     pos: np.ndarray,
     counter: np.ndarray,
+    lm_to: np.ndarray,
+    lm_from: np.ndarray,
 ) -> tuple[int, int]:
     """Best-first graph search with an indexed binary heap (decrease-key).
+
+    ``lm_to[i]`` and ``lm_from[i]`` (K, N), when K > 0, are the exact costs to and
+    from landmark i (:func:`cost_to_go`); each node's h is then also at least the
+    ALT bound (:func:`_landmark_bound`), which is admissible and consistent for
+    the directed costs, so an A* configuration stays optimal.
 
     Priority of a node: ``g_weight * g + h_scale * h + prio_add[node]``; entering
     ``nb`` costs ``step_len[k] * step_mult[nb]`` (``step_mult`` of length 0 means
@@ -254,9 +285,18 @@ def best_first_search(
     use_mult = step_mult.shape[0] > 0
     use_prio = prio_add.shape[0] > 0
 
+    n_lm = lm_to.shape[0]
+    goal_to = np.empty(n_lm)
+    goal_from = np.empty(n_lm)
+    for i in range(n_lm):
+        goal_to[i] = lm_to[i, goal]
+        goal_from[i] = lm_from[i, goal]
+
     g[start] = 0.0
     parent[start] = -1
     h0 = h_scale * _heuristic(h_kind, start % width_p - goal_x, start // width_p - goal_y)
+    if n_lm > 0:
+        h0 = max(h0, _landmark_bound(start, lm_to, lm_from, goal_to, goal_from))
     f0 = h0 + (prio_add[start] if use_prio else 0.0)
     _heap_push(heap_node, heap_f, heap_h, pos, 0, start, f0, h0)
     size = 1
@@ -296,6 +336,8 @@ def best_first_search(
                 g[nb] = tg
                 parent[nb] = node
                 h = h_scale * _heuristic(h_kind, rel_x + move_dx[k], rel_y + move_dy[k])
+                if n_lm > 0:
+                    h = max(h, _landmark_bound(nb, lm_to, lm_from, goal_to, goal_from))
                 f = g_weight * tg + h
                 if use_prio:
                     f += prio_add[nb]
@@ -851,13 +893,15 @@ def cost_to_go(
     corner_b: np.ndarray,
     dist: np.ndarray,
     counter: np.ndarray,
+    forward: bool = False,
 ) -> int:
     """Exact cost from every cell to ``goal``: Dijkstra backwards over the reversed moves.
 
     A move from u into v costs ``step_len[k] * step_mult[v]`` (the cell entered;
     ``step_mult`` of length 0 means 1), so the costs are directed and the search
-    relaxes u from v with v's multiplier. ``dist`` must be filled with +inf; cells
-    that cannot reach the goal keep it. A binary heap with duplicate entries (stale
+    relaxes u from v with v's multiplier. With ``forward`` it is the cost from
+    ``goal`` (then a source) to every cell instead. ``dist`` must be filled with
+    +inf; cells that cannot reach the goal (or be reached) keep it. A binary heap with duplicate entries (stale
     ones skipped). ``counter`` as for :func:`best_first_search` (its stop flag ends
     the field early, returning STATUS_CANCELLED). Returns a status code.
     """
@@ -884,6 +928,22 @@ def cost_to_go(
                 return STATUS_CANCELLED
         enter = step_mult[v] if use_mult else 1.0
         for k in range(n_off):
+            if forward:
+                u = v + offsets[k]  # the move k from v lands on u
+                if passable[u] == 0:
+                    continue
+                ca = corner_a[k]
+                if ca != 0 and (passable[v + ca] == 0 or passable[v + corner_b[k]] == 0):
+                    continue
+                nd = d + step_len[k] * (step_mult[u] if use_mult else 1.0)
+                if nd < dist[u]:
+                    dist[u] = nd
+                    if size == heap_node.shape[0]:
+                        heap_node, heap_key, heap_tie = _heap_grown(heap_node, heap_key,
+                                                                    heap_tie, size)  # fmt: skip
+                    _heap_push(heap_node, heap_key, heap_tie, no_index, size, u, nd, 0.0)
+                    size += 1
+                continue
             u = v - offsets[k]  # the move k from u lands on v
             if passable[u] == 0:
                 continue

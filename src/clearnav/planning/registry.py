@@ -150,6 +150,13 @@ class GridPlanner:
     and every later query to it, from any start, walks down that field in
     O(path length) with the same optimal cost (``cache_goal=False`` turns it off;
     queries with ``max_expansions`` and the priority penalty never use it).
+
+    ``landmarks=K`` (Clearance A* with the path or inflation penalty) places K
+    landmarks farthest-first and computes the exact costs to and from each (2K
+    Dijkstras over the map, 16·K bytes per cell, ``landmark_s`` seconds): every
+    query's heuristic is then also at least the ALT bound (Goldberg & Harrelson
+    2005), admissible and consistent for the directed penalised costs, so paths
+    stay optimal with fewer expansions. Ignored where it does not apply.
     ``inflation_radius``, ``cost_scaling_factor`` and ``cost_travel_multiplier``
     (default: :class:`~clearnav.planning.PenaltyParams`'s, Nav2's) are read by
     ``penalty="inflation"`` only.
@@ -185,8 +192,15 @@ class GridPlanner:
         allow_inadmissible: bool = False,
         jump_points: JumpPoints = SearchParams.jump_points,
         cache_goal: bool = True,
+        landmarks: int = 0,
     ) -> None:
         info = planner_info(planner)
+        if (
+            isinstance(landmarks, bool)
+            or not isinstance(landmarks, int)
+            or not 0 <= landmarks <= 64
+        ):
+            raise ParameterError(f"landmarks must be an integer in [0, 64], got {landmarks!r}")
         pen: PenaltyParams | None = None
         if info.penalty:
             default = PenaltyParams()
@@ -224,6 +238,9 @@ class GridPlanner:
             bfs=info.bfs,
             jump_points=jump_points,
         )
+        self.landmark_s = 0.0
+        if landmarks and self._prepared.landmarks_apply():
+            self._prepared, self.landmark_s = self._prepared.with_landmarks(landmarks)
         self._workspace = _Workspace(self._prepared.passable.shape[0])
         self._field = GoalField() if cache_goal else None
         self._penalty = pen

@@ -26,7 +26,7 @@ from __future__ import annotations
 import math
 import threading
 import time
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 from typing import Literal, Protocol
 
@@ -43,6 +43,7 @@ from clearnav._memory import (
 from clearnav._progress import ProgressCallback
 from clearnav.errors import ParameterError
 from clearnav.grid.clearance import ClearanceMap, Metric, clearance_map
+from clearnav.grid.components import label_components
 from clearnav.grid.navmap import ClearanceParams, NavigationMap
 from clearnav.grid.occupancy import UNKNOWN_POLICIES, OccupancyGrid, UnknownPolicy
 from clearnav.planning import _kernels
@@ -270,6 +271,63 @@ class _Prepared:
     optimal: bool
     kernel: Kernel
     prep_ms: float
+    # Landmarks' exact costs to and from every padded cell, (K, N); K = 0 for none.
+    lm_to: NDArray[np.float64] = field(default_factory=lambda: np.empty((0, 0)))
+    lm_from: NDArray[np.float64] = field(default_factory=lambda: np.empty((0, 0)))
+
+    def landmarks_apply(self) -> bool:
+        """Whether landmarks can sharpen this configuration's heuristic (optimal best-first)."""
+        return self.kernel == "best_first" and self.optimal and self.g_weight == 1.0
+
+    def with_landmarks(
+        self, count: int, counter: NDArray[np.int64] | None = None
+    ) -> tuple[_Prepared, float]:
+        """A copy with ``count`` landmarks placed farthest-first, and the seconds it took.
+
+        Each landmark costs one forward and one backward Dijkstra over the map and
+        16 bytes per cell; the first is the cell farthest from the first passable
+        one, each next the cell farthest from all chosen (by cost from them).
+        """
+        t0 = time.perf_counter()
+        n = self.passable.shape[0]
+        check_memory(MemoryEstimate(f"{count} landmarks on a {self.world.grid.width}x"
+                                    f"{self.world.grid.height} map", n, 16 * count * n))  # fmt: skip
+        lm_to = np.full((count, n), math.inf)
+        lm_from = np.full((count, n), math.inf)
+        free = np.flatnonzero(self.passable)
+        c = np.zeros(2, dtype=np.int64) if counter is None else counter
+        if free.size == 0 or count == 0:
+            return replace(self, lm_to=lm_to[:0], lm_from=lm_from[:0]), 0.0
+        nb = self.nb
+
+        def field_from(source: int, forward: bool, out: NDArray[np.float64]) -> None:
+            _kernels.cost_to_go(passable=self.passable, step_mult=self.step_mult, goal=source,
+                                offsets=nb.offsets, step_len=nb.step_len,
+                                corner_a=nb.corner_a, corner_b=nb.corner_b, dist=out,
+                                counter=c, forward=forward)  # fmt: skip
+
+        # Seed in the largest 4-connected region of passable cells: a SLAM map's first
+        # free cell can be a speck of known space that no query ever reaches.
+        shape = self.world.grid.shape
+        inside = interior(self.passable, shape).view(np.bool_)
+        labels, count_regions = label_components(inside)
+        seed_cell = int(free[0])
+        if count_regions > 1:
+            sizes = np.bincount(labels.ravel())
+            sizes[0] = 0
+            y, x = np.argwhere(labels == int(np.argmax(sizes)))[0]
+            seed_cell = int((y + 1) * (shape[1] + 2) + x + 1)
+        probe = np.full(n, math.inf)
+        field_from(seed_cell, True, probe)
+        nearest = np.full(n, math.inf)  # cost from the nearest chosen landmark
+        source = int(np.argmax(np.where(np.isfinite(probe), probe, -1.0)))
+        for i in range(count):
+            field_from(source, True, lm_from[i])
+            field_from(source, False, lm_to[i])
+            np.minimum(nearest, lm_from[i], out=nearest)
+            reachable = np.isfinite(nearest)
+            source = int(np.argmax(np.where(reachable, nearest, -1.0)))
+        return replace(self, lm_to=lm_to, lm_from=lm_from), time.perf_counter() - t0
 
     def run(
         self,
@@ -426,7 +484,8 @@ class _Prepared:
             move_dx=nb.move_dx, move_dy=nb.move_dy, step_len=nb.step_len,
             corner_a=nb.corner_a, corner_b=nb.corner_b, h_kind=self.h_code,
             h_scale=self.h_scale, g_weight=self.g_weight, max_expansions=budget, g=ws.g,
-            parent=ws.parent, pos=ws.pos, counter=counter,
+            parent=ws.parent, pos=ws.pos, counter=counter, lm_to=self.lm_to,
+            lm_from=self.lm_from,
         )  # fmt: skip
         cost = float(ws.g[t_flat]) if status == _kernels.STATUS_FOUND else math.inf
         return status, expansions, cost
