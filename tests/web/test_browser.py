@@ -245,3 +245,20 @@ def test_a_goal_on_an_obstacle_says_so(page: Page, live_server: str, artifacts: 
     expect(error).to_be_visible()
     expect(error).to_contain_text(reason)
     expect(page.get_by_test_id("metrics-1").locator("td[data-key=status]")).to_have_text("error")
+
+
+def test_a_smoothed_path_is_drawn_over_its_grid_path(
+    page: Page, live_server: str, artifacts: Path
+) -> None:
+    astar, _clear = two_planners(page, live_server)
+    page.get_by_test_id("card-2-smooth").select_option("elastic")
+    settle(page)
+    page.screenshot(path=str(artifacts / "07-smoothed.png"))
+    body = {"map": OPEN_WORLD, "start": page_pose(page, "start"), "goal": page_pose(page, "goal"),
+            "params": {"planner": "clearance-astar", "lambda": 8, "smooth": "elastic"}}  # fmt: skip
+    answer = api_plan(live_server, body).json()
+    smoothed = answer["smoothed"]["path_world"]
+    assert answer["smooth"] == "elastic" and smoothed != answer["path_world"]
+    assert page.evaluate("() => clearnav.request(2).params.smooth") == "elastic"
+    # Drawn in the card's colour at full strength; the grid path under it is faint.
+    assert_path_drawn(page, smoothed, [astar["path_world"]], COLOURS[2])
