@@ -335,7 +335,9 @@ def run_movingai(
     for suite in suites:
         rows = []
         # One planner per map: padding and masks are built once, each row times its query.
-        planner = GridPlanner(suite.grid, "astar", heuristic=heuristic)
+        # Every row is a search: a goal repeated by consecutive rows must not be answered
+        # from the planner's cost-to-go cache.
+        planner = GridPlanner(suite.grid, "astar", heuristic=heuristic, cache_goal=False)
         for entry in suite.entries:
             result = planner.plan(entry.start, entry.goal)
             length = result.length_cells if result.found else math.inf

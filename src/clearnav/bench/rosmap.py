@@ -466,9 +466,11 @@ def _planners(
     out: dict[tuple[str, float | None], GridPlanner] = {}
     for name, lam in cfg.runs():
         if PLANNERS[name].penalty:  # type: ignore[index]  # names validated by the config
-            out[(name, lam)] = GridPlanner(nav, name, weight=lam, penalty=cfg.penalty)
+            # cache_goal=False: every pair is a search, even when a goal repeats.
+            out[(name, lam)] = GridPlanner(nav, name, weight=lam, penalty=cfg.penalty,
+                                           cache_goal=False)  # fmt: skip
         else:
-            out[(name, lam)] = GridPlanner(nav, name)
+            out[(name, lam)] = GridPlanner(nav, name, cache_goal=False)
     return out
 
 
