@@ -390,7 +390,9 @@ def run_pareto(
     field_ = ClearanceField(nav)
     pairs = sample_pairs(nav, count=cfg.pairs, seed=cfg.seed, min_distance_m=cfg.min_distance_m)
     safe_m = nav.robot_radius_m + cfg.metrics.safe_margin_m
-    planners = [GridPlanner.from_params(nav, v.search, v.penalty) for v in cfg.variants]
+    # Every pair is a search (a goal drawn twice in a row is not a replan here).
+    planners = [GridPlanner.from_params(nav, v.search, v.penalty, cache_goal=False)
+                for v in cfg.variants]  # fmt: skip
     records: list[ParetoRecord] = []
     paths: dict[tuple[int, SmoothMode, int], NDArray[np.float64]] = {}
     grids: dict[tuple[int, int], tuple[PlanResult, PathShape]] = {}

@@ -252,6 +252,8 @@ class GridPlanner:
         nav: NavigationMap,
         search: SearchParams | None = None,
         penalty: PenaltyParams | None = None,
+        *,
+        cache_goal: bool = True,
     ) -> GridPlanner:
         """A planner on a navigation map from the parameter objects (the CLI's path).
 
@@ -266,6 +268,8 @@ class GridPlanner:
         penalty : PenaltyParams, optional
             λ and the penalty mode, for planners that take them (default λ = 8,
             ``"path"``); ignored by the others.
+        cache_goal : bool, default True
+            Keep the last goal's cost-to-go for replanning to it (see the class).
 
         Returns
         -------
@@ -301,6 +305,7 @@ class GridPlanner:
             corner_cutting=s.corner_cutting,
             heuristic=s.heuristic if info.heuristic else None,
             jump_points=s.jump_points,
+            cache_goal=cache_goal,
         )
 
     @property
