@@ -7,9 +7,13 @@ Run::
 On each MovingAI suite (``.map`` + ``.scen``; skipped with a message when the
 data is absent) up to ``--rows`` evenly spaced scenario rows are planned by:
 
-- **jps**: ``GridPlanner(grid, "astar")``, jump point search (the default);
-- **cells**: the same with ``jump_points="off"``, every cell expanded (A* before
-  issue 12);
+- **auto**: ``GridPlanner(grid, "astar")``, the default: jump point search unless
+  the blocked cells lie scattered as random clutter, then the cell-by-cell kernel;
+- **jps**: the same with ``jump_points="on"``;
+- **cells**: ``jump_points="off"``, every cell expanded (A* before issue 12);
+
+all without the cost-to-go cache (``cache_goal=False``), which would otherwise
+answer the repeated rounds of a query by walking its field;
 - **pyastar2d** (its own model: every step costs 1 whether straight or diagonal,
   and corners may be cut; reported as such, its lengths are not compared).
 
@@ -62,9 +66,9 @@ def _suite(scen: Path, cfg: JpsConfig) -> dict[str, Any]:
     rows = read_scen(scen, grid=grid)
     step = max(1, len(rows) // cfg.rows)
     rows = rows[::step][: cfg.rows]
-    planners = {"auto": GridPlanner(grid, "astar"),
-                "jps": GridPlanner(grid, "astar", jump_points="on"),
-                "cells": GridPlanner(grid, "astar", jump_points="off")}  # fmt: skip
+    planners = {"auto": GridPlanner(grid, "astar", cache_goal=False),
+                "jps": GridPlanner(grid, "astar", jump_points="on", cache_goal=False),
+                "cells": GridPlanner(grid, "astar", jump_points="off", cache_goal=False)}  # fmt: skip
     weights = np.where(grid.blocked("obstacle"), np.inf, 1.0).astype(np.float32)
     per: dict[str, list[float]] = {"auto": [], "jps": [], "cells": [], "pyastar2d": []}
     expansions = {"jps": 0, "cells": 0}
@@ -116,9 +120,9 @@ def _suite(scen: Path, cfg: JpsConfig) -> dict[str, Any]:
 def _random(cfg: JpsConfig) -> dict[str, Any]:
     blocked = random_grid(cfg.random_size_cells, 0.2, 2024)
     q = far_apart_query(blocked)
-    planners = {"auto": GridPlanner(blocked, "astar"),
-                "jps": GridPlanner(blocked, "astar", jump_points="on"),
-                "cells": GridPlanner(blocked, "astar", jump_points="off")}  # fmt: skip
+    planners = {"auto": GridPlanner(blocked, "astar", cache_goal=False),
+                "jps": GridPlanner(blocked, "astar", jump_points="on", cache_goal=False),
+                "cells": GridPlanner(blocked, "astar", jump_points="off", cache_goal=False)}  # fmt: skip
     times: dict[str, list[float]] = {k: [] for k in planners}
     out: dict[str, Any] = {}
     for k in range(cfg.random_repeats + 1):

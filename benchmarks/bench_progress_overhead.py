@@ -75,6 +75,10 @@ def _kernel_call(kernels: Any, planner: GridPlanner, s: int, t: int, counter: bo
         return run
     pos = np.empty(n, np.int32)
 
+    # Today's kernel also takes the landmark arrays (none here); the old one did not.
+    if counter:
+        extra = {**extra, "lm_to": np.empty((0, 0)), "lm_from": np.empty((0, 0))}
+
     def run_bf() -> object:
         pos.fill(new.UNSEEN)
         return kernels.best_first_search(
@@ -118,7 +122,8 @@ def run(size: int = 1000, repeats: int = 21) -> dict[str, Any]:
     s = (query.start[1] + 1) * width_p + query.start[0] + 1
     t = (query.goal[1] + 1) * width_p + query.goal[0] + 1
     for name in ("clearance-astar", "astar"):
-        planner = GridPlanner(nav, name)
+        # The radix-heap kernel for A*: the one this comparison measured.
+        planner = GridPlanner(nav, name, jump_points="off", cache_goal=False)
         old_run = _kernel_call(old, planner, s, t, counter=False)
         new_run = _kernel_call(new, planner, s, t, counter=True)
         assert old_run() == new_run()  # same status and expansions

@@ -756,7 +756,7 @@ def jump_point_search(
     parent: np.ndarray,
     pos: np.ndarray,
     counter: np.ndarray,
-) -> tuple[int, int]:
+) -> tuple[int, int, np.ndarray, int]:
     """A* (Dijkstra with ``h_kind = 0``) over jump points, uniform costs, no corner cutting.
 
     Same optimal cost as :func:`best_first_search` on the 8-neighbourhood without
@@ -766,7 +766,9 @@ def jump_point_search(
     with UNSEEN; ``g``, ``parent`` and ``counter`` as for :func:`best_first_search`,
     except that the count is published and the stop flag read also after every
     ``_SCAN_EVERY`` cells scanned by the jumps (one expansion can scan a whole row).
-    Returns (status, expansions).
+    Returns (status, expansions, touched, n_touched): the first ``n_touched``
+    entries of ``touched`` are every node whose ``pos`` the search changed, so the
+    caller can reset those alone instead of the whole grid for the next query.
     """
     heap_node = np.empty(1024, np.int32)
     heap_f = np.empty(1024, np.float64)
@@ -777,6 +779,9 @@ def jump_point_search(
     dirs_y = np.empty(8, np.int64)
     scan = np.zeros(1, np.int64)
     next_check = _SCAN_EVERY
+    touched = np.empty(1024, np.int32)
+    touched[0] = start
+    n_touched = 1
 
     g[start] = 0.0
     parent[start] = -1
@@ -790,15 +795,15 @@ def jump_point_search(
         pos[node] = CLOSED
         if node == goal:
             _link_cells(parent, goal, width_p)
-            return STATUS_FOUND, expansions
+            return STATUS_FOUND, expansions, touched, n_touched
         if expansions >= max_expansions:
-            return STATUS_EXPANSION_LIMIT, expansions
+            return STATUS_EXPANSION_LIMIT, expansions, touched, n_touched
         expansions += 1
         if (expansions & _PROGRESS_MASK) == 0 or scan[0] >= next_check:
             next_check = scan[0] + _SCAN_EVERY
             counter[0] = expansions
             if counter[1] != 0:
-                return STATUS_CANCELLED, expansions
+                return STATUS_CANCELLED, expansions, touched, n_touched
         x = node % width_p
         y = node // width_p
         # The directions to jump in: all eight from the start, else the pruned set.
@@ -855,12 +860,16 @@ def jump_point_search(
                     heap_node, heap_f, heap_h = _heap_grown(heap_node, heap_f, heap_h, size)
                 _heap_push(heap_node, heap_f, heap_h, pos, size, jp, tg + h, h)
                 size += 1
+                if n_touched == touched.shape[0]:
+                    touched = _grown(touched, n_touched, 2 * n_touched)
+                touched[n_touched] = jp
+                n_touched += 1
             elif tg < g[jp]:
                 g[jp] = tg
                 parent[jp] = node
                 h = heap_h[q]
                 _heap_decrease_key(heap_node, heap_f, heap_h, pos, jp, tg + h, h)
-    return STATUS_NO_PATH, expansions
+    return STATUS_NO_PATH, expansions, touched, n_touched
 
 
 @njit(cache=True, nogil=True)

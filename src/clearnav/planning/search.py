@@ -218,6 +218,9 @@ class _Workspace:
 
     def __init__(self, n: int) -> None:
         self.n = n
+        # True when every ``pos`` entry is UNSEEN (jump point search resets what it
+        # touched); the other kernels fill it themselves and leave it dirty.
+        self.pos_clean = False
 
     @cached_property
     def g(self) -> NDArray[np.float64]:
@@ -450,6 +453,7 @@ class _Prepared:
         width_p = self.world.grid.width + 2
         nb = self.nb
         if self.kernel == "bfs":
+            ws.pos_clean = False
             ws.pos.fill(_kernels.UNSEEN)
             status, expansions = _kernels.breadth_first_search(
                 passable=self.passable, start=s_flat, goal=t_flat, offsets=nb.offsets,
@@ -469,14 +473,19 @@ class _Prepared:
             )  # fmt: skip
             return status, expansions, float(ws.g[t_flat])
         if self.kernel == "jps":
-            ws.pos.fill(_kernels.UNSEEN)
-            status, expansions = _kernels.jump_point_search(
+            if not ws.pos_clean:
+                ws.pos.fill(_kernels.UNSEEN)
+            status, expansions, touched, n_touched = _kernels.jump_point_search(
                 passable=self.passable, width_p=width_p, start=s_flat, goal=t_flat,
                 h_kind=self.h_code, max_expansions=budget, g=ws.g, parent=ws.parent,
                 pos=ws.pos, counter=counter,
             )  # fmt: skip
             cost = float(ws.g[t_flat]) if status == _kernels.STATUS_FOUND else math.inf
+            # Only the jump points touched need resetting: a 2048² fill costs ~1 ms.
+            ws.pos[touched[:n_touched]] = _kernels.UNSEEN
+            ws.pos_clean = True
             return status, expansions, cost
+        ws.pos_clean = False
         ws.pos.fill(_kernels.UNSEEN)
         status, expansions = _kernels.best_first_search(
             passable=self.passable, step_mult=self.step_mult, prio_add=self.prio_add,
