@@ -472,27 +472,39 @@ def _record(v: Variant, mode: SmoothMode, pair: int, shape: PathShape, ms: float
                         shape.mean_curvature_per_m, ms)  # fmt: skip
 
 
+_Index = dict[tuple[str, str], list[ParetoRecord]]
+
+
+def _index(records: Sequence[ParetoRecord]) -> _Index:
+    """The found records by (variant, smoothing), so each column is read without a scan."""
+    out: _Index = {}
+    for r in records:
+        if r.found:
+            out.setdefault((r.variant, r.smooth), []).append(r)
+    return out
+
+
 def _per_pair(
-    records: Sequence[ParetoRecord], variant: str, smooth: str, n_pairs: int, what: str
+    index: _Index, variant: str, smooth: str, n_pairs: int, what: str
 ) -> NDArray[np.float64]:
     """A variant's figure on every pair (nan where it found no path)."""
     out = np.full(n_pairs, np.nan)
-    for r in records:
-        if r.variant == variant and r.smooth == smooth and r.found:
-            out[r.pair] = getattr(r, what)
+    for r in index.get((variant, smooth), ()):
+        out[r.pair] = getattr(r, what)
     return out
 
 
 def _summarise(
     cfg: ParetoConfig, records: Sequence[ParetoRecord], n_pairs: int
 ) -> tuple[VariantSummary, ...]:
-    base = _per_pair(records, cfg.variants[0].name, "none", n_pairs, "length_m")
+    index = _index(records)
+    base = _per_pair(index, cfg.variants[0].name, "none", n_pairs, "length_m")
     rows = []
     for v in cfg.variants:
         for mode in cfg.smoothing:
 
             def col(what: str, v: Variant = v, mode: str = mode) -> NDArray[np.float64]:
-                return _per_pair(records, v.name, mode, n_pairs, what)
+                return _per_pair(index, v.name, mode, n_pairs, what)
 
             ok = np.isfinite(col("length_m")) & np.isfinite(base)
             if not ok.any():
@@ -555,8 +567,9 @@ def _verdict(
                              f"at +{budget:g} % length only {only} fits the budget")  # fmt: skip
     first, second = ranked[0], ranked[1]
     n = len({r.pair for r in records})
-    a = _per_pair(records, first.variant, first.smooth, n, key)
-    b = _per_pair(records, second.variant, second.smooth, n, key)
+    index = _index(records)
+    a = _per_pair(index, first.variant, first.smooth, n, key)
+    b = _per_pair(index, second.variant, second.smooth, n, key)
     ok = np.isfinite(a) & np.isfinite(b)
     d, lo, hi = paired_bootstrap(a[ok], b[ok], resamples=cfg.bootstrap, seed=cfg.seed)
     interval = f"95 % interval {lo:+.4f}..{hi:+.4f} m"
@@ -579,6 +592,7 @@ def _shipped_words(
     """Each Nav2 default against the best path-penalty variant no longer than it."""
     out = []
     n = len({r.pair for r in records})
+    index = _index(records)
     for s in summary:
         if not s.shipped or s.smooth != "none":
             continue
@@ -589,8 +603,8 @@ def _shipped_words(
                        f"{s.mean_clearance_m:.3f} m (no path-penalty variant is as short)")  # fmt: skip
             continue
         peer = max(peers, key=lambda r: r.mean_clearance_m)
-        a = _per_pair(records, peer.variant, "none", n, "mean_clearance_m")
-        b = _per_pair(records, s.variant, "none", n, "mean_clearance_m")
+        a = _per_pair(index, peer.variant, "none", n, "mean_clearance_m")
+        b = _per_pair(index, s.variant, "none", n, "mean_clearance_m")
         ok = np.isfinite(a) & np.isfinite(b)
         d, lo, hi = paired_bootstrap(a[ok], b[ok], resamples=cfg.bootstrap, seed=cfg.seed)
         out.append(f"{s.shipped}: {s.extra_length_pct:+.1f} % length, mean clearance "

@@ -33,7 +33,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-__all__ = ["point_direction", "point_value", "polyline_samples", "segment_min"]
+__all__ = ["point_value", "polyline_samples", "segment_min"]
 
 # Length of the pieces a segment is cut into, cells: short enough that a piece's
 # Lipschitz bound is close to its exact minimum, so few pieces need exact work.
@@ -166,53 +166,6 @@ def point_value(
         return below
     best = min(base + off, below)
     return _window_min(px, py, px, py, best + _HALF_DIAG, best, blocked_pad, edges)
-
-
-@njit(cache=True, nogil=True)
-def point_direction(
-    px: float, py: float, blocked_pad: NDArray[np.bool_], centre_value: NDArray[np.float64],
-    edges: bool, below: float,
-) -> tuple[float, float, float]:  # fmt: skip
-    """As :func:`point_value`, with the unit gradient of the clearance there.
-
-    The gradient of the distance to a closed set points from the nearest point of
-    the set to ``p``; (0, 0) where the value is >= ``below``, 0 or invalid.
-    """
-    h, w = centre_value.shape
-    if not _inside(px, py, w, h):
-        return -1.0, 0.0, 0.0
-    cx, cy = _nearest_centre(px, py, w, h)
-    base = centre_value[cy, cx]
-    if base == np.inf:
-        return min(below, np.inf), 0.0, 0.0
-    best = min(base + math.hypot(px - cx, py - cy), below)
-    reach = best + _HALF_DIAG
-    i0 = max(math.floor(px - reach), -1)
-    i1 = min(math.ceil(px + reach), w)
-    j0 = max(math.floor(py - reach), -1)
-    j1 = min(math.ceil(py + reach), h)
-    qx = px
-    qy = py
-    found = False
-    for j in range(j0, j1 + 1):
-        for i in range(i0, i1 + 1):
-            if not blocked_pad[j + 1, i + 1]:
-                continue
-            if edges:
-                nx = min(max(px, i - 0.5), i + 0.5)
-                ny = min(max(py, j - 0.5), j + 0.5)
-            else:
-                nx = float(i)
-                ny = float(j)
-            d = math.hypot(px - nx, py - ny)
-            if d < best:
-                best = d
-                qx = nx
-                qy = ny
-                found = True
-    if not found or best == 0.0:
-        return best, 0.0, 0.0
-    return best, (px - qx) / best, (py - qy) / best
 
 
 @njit(cache=True, nogil=True)

@@ -105,12 +105,8 @@ class ClearanceField:
         return out
 
     def to_metres(self, cells: ArrayLike) -> NDArray[np.float64]:
-        """The inverse of :meth:`to_cells`."""
-        c = np.asarray(cells, dtype=np.float64).reshape(-1, 2)
-        out = np.empty_like(c)
-        out[:, 0] = self._ox + (c[:, 0] + 0.5) * self._res
-        out[:, 1] = self._oy + (c[:, 1] + 0.5) * self._res
-        return out
+        """The inverse of :meth:`to_cells` (the grid's own cell-to-world map, off-centre too)."""
+        return self.nav.grid.cells_to_world(cells)
 
     def at(self, x_m: float, y_m: float) -> float:
         """Exact clearance of one point, metres (0 inside a blocked cell, ``inf`` with none).
