@@ -121,11 +121,6 @@ def _load(spec: str, args: argparse.Namespace) -> OccupancyGrid:
         raise UsageError(f"{spec}: {exc}") from None
 
 
-def _one(grid: OccupancyGrid, config: ParetoConfig) -> ParetoReport:
-    """One map's run (in a worker process when --jobs > 1)."""
-    return run_pareto(grid, config)
-
-
 def _same(a: VariantSummary, b: VariantSummary) -> bool:
     """Two variants of one method with the same figures (usually the same paths)."""
     return a.method == b.method and all(
@@ -231,7 +226,7 @@ def run(args: argparse.Namespace) -> int:
     else:
         with Progress("pareto maps", "maps", quiet=args.quiet) as progress, \
                 ProcessPoolExecutor(max_workers=jobs) as pool:  # fmt: skip
-            futures = [pool.submit(_one, grid, config) for grid in grids]
+            futures = [pool.submit(run_pareto, grid, config) for grid in grids]
             for k, future in enumerate(futures):
                 reports.append(future.result())
                 progress(k + 1, len(futures))

@@ -282,54 +282,46 @@ class _Prepared:
         """Whether landmarks can sharpen this configuration's heuristic (optimal best-first)."""
         return self.kernel == "best_first" and self.optimal and self.g_weight == 1.0
 
-    def with_landmarks(
-        self, count: int, counter: NDArray[np.int64] | None = None
-    ) -> tuple[_Prepared, float]:
+    def with_landmarks(self, count: int) -> tuple[_Prepared, float]:
         """A copy with ``count`` landmarks placed farthest-first, and the seconds it took.
 
         Each landmark costs one forward and one backward Dijkstra over the map and
-        16 bytes per cell; the first is the cell farthest from the first passable
-        one, each next the cell farthest from all chosen (by cost from them).
+        16 bytes per cell. The first is the cell farthest from a cell of the largest
+        4-connected region of passable cells (a SLAM map's first free cell can be a
+        speck of known space no query ever reaches), each next the cell farthest
+        from all chosen, by cost from them.
         """
         t0 = time.perf_counter()
         n = self.passable.shape[0]
         check_memory(MemoryEstimate(f"{count} landmarks on a {self.world.grid.width}x"
                                     f"{self.world.grid.height} map", n, 16 * count * n))  # fmt: skip
+        shape = self.world.grid.shape
+        labels, regions = label_components(interior(self.passable, shape).view(np.bool_))
+        if regions == 0 or count == 0:
+            return replace(self, lm_to=np.empty((0, n)), lm_from=np.empty((0, n))), 0.0
         lm_to = np.full((count, n), math.inf)
         lm_from = np.full((count, n), math.inf)
-        free = np.flatnonzero(self.passable)
-        c = np.zeros(2, dtype=np.int64) if counter is None else counter
-        if free.size == 0 or count == 0:
-            return replace(self, lm_to=lm_to[:0], lm_from=lm_from[:0]), 0.0
+        counter = np.zeros(2, dtype=np.int64)
         nb = self.nb
 
         def field_from(source: int, forward: bool, out: NDArray[np.float64]) -> None:
             _kernels.cost_to_go(passable=self.passable, step_mult=self.step_mult, goal=source,
                                 offsets=nb.offsets, step_len=nb.step_len,
                                 corner_a=nb.corner_a, corner_b=nb.corner_b, dist=out,
-                                counter=c, forward=forward)  # fmt: skip
+                                counter=counter, forward=forward)  # fmt: skip
 
-        # Seed in the largest 4-connected region of passable cells: a SLAM map's first
-        # free cell can be a speck of known space that no query ever reaches.
-        shape = self.world.grid.shape
-        inside = interior(self.passable, shape).view(np.bool_)
-        labels, count_regions = label_components(inside)
-        seed_cell = int(free[0])
-        if count_regions > 1:
-            sizes = np.bincount(labels.ravel())
-            sizes[0] = 0
-            y, x = np.argwhere(labels == int(np.argmax(sizes)))[0]
-            seed_cell = int((y + 1) * (shape[1] + 2) + x + 1)
+        sizes = np.bincount(labels.ravel())
+        sizes[0] = 0
+        y, x = np.argwhere(labels == int(np.argmax(sizes)))[0]
         probe = np.full(n, math.inf)
-        field_from(seed_cell, True, probe)
+        field_from(int((y + 1) * (shape[1] + 2) + x + 1), True, probe)
         nearest = np.full(n, math.inf)  # cost from the nearest chosen landmark
         source = int(np.argmax(np.where(np.isfinite(probe), probe, -1.0)))
         for i in range(count):
             field_from(source, True, lm_from[i])
             field_from(source, False, lm_to[i])
             np.minimum(nearest, lm_from[i], out=nearest)
-            reachable = np.isfinite(nearest)
-            source = int(np.argmax(np.where(reachable, nearest, -1.0)))
+            source = int(np.argmax(np.where(np.isfinite(nearest), nearest, -1.0)))
         return replace(self, lm_to=lm_to, lm_from=lm_from), time.perf_counter() - t0
 
     def run(
