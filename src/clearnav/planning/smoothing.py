@@ -168,7 +168,7 @@ class SmoothedPath:
     curvature_limit_met : bool or None
         Whether every turn is within ``min_turning_radius_m`` (None without a limit).
     time_ms : float
-        Wall time of the smoothing (excluding the figures).
+        Wall time of the smoothing, measuring both paths included.
     note : str
         Why the grid path was returned unchanged, if it was ("" otherwise).
     """
