@@ -93,7 +93,7 @@ Kernel = Literal["monotone", "best_first", "bfs", "jps"]
 # Which kernel each planner runs with its defaults (see planning.search.prepare),
 # and whether it has a per-cell penalty array.
 _PLANNERS: dict[str, tuple[Kernel, bool]] = {
-    "clearance-astar": ("best_first", True),
+    "clearance-astar": ("monotone", True),
     "astar": ("jps", False),
     "dijkstra": ("jps", False),
     "gbfs": ("best_first", False),

@@ -34,7 +34,7 @@ KERNELS = {
     "dijkstra": "jps",
     "astar/cells": "monotone",
     "dijkstra/cells": "monotone",
-    "clearance-astar": "best_first",
+    "clearance-astar": "monotone",
     "gbfs": "best_first",
 }
 
