@@ -10,24 +10,79 @@ the same goal again (which builds the field: one backward Dijkstra over the map)
 then ``--replans`` starts along the first path (a robot moving towards the goal),
 each timed; a second planner without the cache plans the same queries fresh. The
 costs must agree (checked); the target is replans ≤ 1 ms after the first.
+
+Then the map changes under the cached field: ``GridPlanner.mark_cells`` blocks 1,
+16 and 256 cells on the middle of the first path (a person, a pallet, a closed
+aisle), then frees them again. Each update rebuilds the map side (``map_ms``:
+the clearance map and penalty arrays) and repairs the field in place
+(``repair_ms``), against recomputing the field from scratch on the new map
+(``recompute_ms``, one backward Dijkstra); the repaired field must equal the
+recomputed one (checked, relative 1e-12).
 """
 
 from __future__ import annotations
 
 import argparse
+import math
 import statistics
 import time
 from typing import Any
 
+import numpy as np
+
 from _common import Check, far_apart_query, print_report, random_grid
 from clearnav.grid import clearance_map
-from clearnav.planning import GridPlanner, warm_up
+from clearnav.planning import GridPlanner, _kernels, warm_up
+
+EDIT_SIZES = (1, 16, 256)
 
 
 def _timed(planner: GridPlanner, start: tuple[int, int], goal: tuple[int, int]) -> Any:
     t0 = time.perf_counter()
     r = planner.plan(start, goal)
     return r, (time.perf_counter() - t0) * 1e3
+
+
+def _recompute_ms(planner: GridPlanner, goal_flat: int) -> tuple[float, np.ndarray]:
+    """A fresh cost-to-go field of ``goal_flat`` on the planner's current map, timed."""
+    p = planner._prepared
+    dist = np.full(p.passable.shape[0], math.inf)
+    succ = np.full(p.passable.shape[0], -1, np.int32)
+    t0 = time.perf_counter()
+    _kernels.cost_to_go(p.passable, p.step_mult, goal_flat, p.nb.offsets, p.nb.step_len,
+                        p.nb.corner_a, p.nb.corner_b, dist, np.zeros(2, np.int64), succ)  # fmt: skip
+    return (time.perf_counter() - t0) * 1e3, dist
+
+
+def _repairs(planner: GridPlanner, path: np.ndarray) -> tuple[list[dict[str, Any]], float]:
+    """Block then free cells on the middle of ``path``; each update against a recompute."""
+    rows, worst = [], 0.0
+    field = planner._field
+    assert field is not None
+    for count in EDIT_SIZES:
+        mid = len(path) // 2
+        # A square patch of about ``count`` cells centred on the path's middle cell.
+        side = max(1, round(math.sqrt(count)))
+        cx, cy = (int(v) for v in path[mid])
+        xs, ys = np.meshgrid(np.arange(side) + cx - side // 2, np.arange(side) + cy - side // 2)
+        cells = np.stack([xs.ravel(), ys.ravel()], 1)
+        for action in ("block", "free"):
+            update = (planner.mark_cells(blocked=cells) if action == "block"
+                      else planner.mark_cells(free=cells))  # fmt: skip
+            recompute_ms, exact = _recompute_ms(planner, field.goal)
+            got = field.dist
+            assert got is not None
+            finite = np.isfinite(exact)
+            same = np.array_equal(finite, np.isfinite(got))
+            rel = float(np.max(np.abs(got[finite] - exact[finite]) / np.maximum(exact[finite], 1)))
+            worst = max(worst, rel if same else math.inf)
+            rows.append({"cells": int(cells.shape[0]), "action": action,
+                         "cells_changed": update.cells_changed, "field": update.field,
+                         "cells_cleared": update.cells_cleared,
+                         "cells_settled": update.cells_settled, "map_ms": update.map_ms,
+                         "repair_ms": update.repair_ms, "recompute_ms": recompute_ms,
+                         "repair_speedup": recompute_ms / max(update.repair_ms, 1e-6)})  # fmt: skip
+    return rows, worst
 
 
 def run(size_cells: int = 2048, replans: int = 20) -> dict[str, Any]:
@@ -55,7 +110,9 @@ def run(size_cells: int = 2048, replans: int = 20) -> dict[str, Any]:
             replan_ms.append(ms)
             fresh_ms.append(ms_fresh)
             worst = max(worst, abs(a.cost - b.cost) / max(b.cost, 1.0))
+        repairs, repair_worst = _repairs(cached, path)
         out[label] = {
+            "repairs": repairs, "repair_max_rel_difference": repair_worst,
             "first_plan_ms": first_ms, "field_build_ms": build_ms,
             "replan_median_ms": statistics.median(replan_ms), "replan_max_ms": max(replan_ms),
             "fresh_median_ms": statistics.median(fresh_ms),
@@ -67,6 +124,12 @@ def run(size_cells: int = 2048, replans: int = 20) -> dict[str, Any]:
                   value=max(replan_ms), threshold=1.0),
             Check(target=f"{label}: replanned cost vs fresh plan (relative)", unit="", op="<=",
                   value=worst, threshold=1e-12),
+            Check(target=f"{label}: repaired field vs recomputed (relative)", unit="", op="<=",
+                  value=repair_worst, threshold=1e-12),
+            Check(target=f"{label}: field repair speed-up over recomputing, 16 cells blocked",
+                  unit="x", op=">=", threshold=1.0,
+                  value=next(r["repair_speedup"] for r in repairs
+                             if r["cells"] == 16 and r["action"] == "block")),
         ]  # fmt: skip
     return {"results": out, "checks": [c.as_dict() for c in checks]}
 

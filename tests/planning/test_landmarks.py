@@ -35,7 +35,8 @@ def test_the_bound_is_admissible_and_consistent(case, which, count) -> None:  # 
     t = (goal[1] + 1) * width_p + goal[0] + 1
     exact = np.full(prep.passable.shape[0], math.inf)
     _kernels.cost_to_go(prep.passable, prep.step_mult, t, prep.nb.offsets, prep.nb.step_len,
-                 prep.nb.corner_a, prep.nb.corner_b, exact, np.zeros(2, np.int64))  # fmt: skip
+                 prep.nb.corner_a, prep.nb.corner_b, exact, np.zeros(2, np.int64),
+                 np.empty(0, np.int32))  # fmt: skip
     h = _bound_everywhere(p, t)
     reach = np.isfinite(exact)
     assert np.all(h[reach] <= exact[reach] + 1e-9)  # admissible

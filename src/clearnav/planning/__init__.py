@@ -27,6 +27,7 @@ from clearnav.planning.params import (
 from clearnav.planning.registry import PLANNERS, GridPlanner, PlannerInfo, plan
 from clearnav.planning.result import PlanResult, PlanStatus
 from clearnav.planning.search import (
+    MapUpdate,
     astar,
     bfs,
     clearance_astar,
@@ -57,6 +58,7 @@ __all__ = [
     "Connectivity",
     "GridPlanner",
     "HeuristicName",
+    "MapUpdate",
     "MetricsParams",
     "PathMetrics",
     "PathShape",

@@ -911,6 +911,7 @@ def cost_to_go(
     corner_b: np.ndarray,
     dist: np.ndarray,
     counter: np.ndarray,
+    succ: np.ndarray,
     forward: bool = False,
 ) -> int:
     """Exact cost from every cell to ``goal``: Dijkstra backwards over the reversed moves.
@@ -919,8 +920,10 @@ def cost_to_go(
     ``step_mult`` of length 0 means 1), so the costs are directed and the search
     relaxes u from v with v's multiplier. With ``forward`` it is the cost from
     ``goal`` (then a source) to every cell instead. ``dist`` must be filled with
-    +inf; cells that cannot reach the goal (or be reached) keep it. A binary heap with duplicate entries (stale
-    ones skipped). ``counter`` as for :func:`best_first_search` (its stop flag ends
+    +inf; cells that cannot reach the goal (or be reached) keep it. ``succ`` (length
+    0: not kept), backwards only, receives each cell's next cell on its optimal path
+    (the shortest-path tree :func:`repair_cost_to_go` needs). A binary heap with
+    duplicate entries (stale ones skipped). ``counter`` as for :func:`best_first_search` (its stop flag ends
     the field early, returning STATUS_CANCELLED). Returns a status code.
     """
     heap_node = np.empty(1024, np.int32)
@@ -929,7 +932,10 @@ def cost_to_go(
     no_index = np.empty(0, np.int32)
     n_off = offsets.shape[0]
     use_mult = step_mult.shape[0] > 0
+    keep_succ = succ.shape[0] > 0 and not forward
     dist[goal] = 0.0
+    if keep_succ:
+        succ[goal] = -1
     _heap_push(heap_node, heap_key, heap_tie, no_index, 0, goal, 0.0, 0.0)
     size = 1
     settled = 0
@@ -971,12 +977,215 @@ def cost_to_go(
             nd = d + step_len[k] * enter
             if nd < dist[u]:
                 dist[u] = nd
+                if keep_succ:
+                    succ[u] = v
                 if size == heap_node.shape[0]:
                     heap_node, heap_key, heap_tie = _heap_grown(heap_node, heap_key, heap_tie, size)
                 _heap_push(heap_node, heap_key, heap_tie, no_index, size, u, nd, 0.0)
                 size += 1
     counter[0] = settled
     return STATUS_FOUND
+
+
+@njit(cache=True, inline="always")
+def _move_cost(
+    passable: np.ndarray, step_mult: np.ndarray, u: int, k: int, offsets: np.ndarray,
+    step_len: np.ndarray, corner_a: np.ndarray, corner_b: np.ndarray,
+) -> float:  # fmt: skip
+    """Cost of move ``k`` from ``u`` (into the cell it lands on), +inf where it is illegal."""
+    v = u + offsets[k]
+    if passable[u] == 0 or passable[v] == 0:
+        return np.inf
+    ca = corner_a[k]
+    if ca != 0 and (passable[u + ca] == 0 or passable[u + corner_b[k]] == 0):
+        return np.inf
+    return float(step_len[k] * (step_mult[v] if step_mult.shape[0] > 0 else 1.0))
+
+
+@njit(cache=True)
+def _settle_backwards(
+    passable: np.ndarray, step_mult: np.ndarray, offsets: np.ndarray, step_len: np.ndarray,
+    corner_a: np.ndarray, corner_b: np.ndarray, dist: np.ndarray, succ: np.ndarray,
+    heap_node: np.ndarray, heap_key: np.ndarray, heap_tie: np.ndarray, size: int,
+) -> tuple[int, np.ndarray, np.ndarray, np.ndarray]:  # fmt: skip
+    """Dijkstra backwards from the queued cells, lowering ``dist`` where it can; (settled, heap)."""
+    no_index = np.empty(0, np.int32)
+    n_off = offsets.shape[0]
+    settled = 0
+    while size > 0:
+        size -= 1
+        d = heap_key[0]
+        v = _heap_pop(heap_node, heap_key, heap_tie, no_index, size)
+        if d > dist[v]:
+            continue
+        settled += 1
+        for k in range(n_off):
+            u = v - offsets[k]
+            c = _move_cost(passable, step_mult, u, k, offsets, step_len, corner_a, corner_b)
+            nd = d + c
+            if nd < dist[u]:
+                dist[u] = nd
+                succ[u] = v
+                if size == heap_node.shape[0]:
+                    heap_node, heap_key, heap_tie = _heap_grown(heap_node, heap_key, heap_tie, size)
+                _heap_push(heap_node, heap_key, heap_tie, no_index, size, u, nd, 0.0)
+                size += 1
+    return settled, heap_node, heap_key, heap_tie
+
+
+@njit(cache=True, nogil=True)
+def repair_cost_to_go(
+    passable_mid: np.ndarray,
+    mult_mid: np.ndarray,
+    passable_new: np.ndarray,
+    mult_new: np.ndarray,
+    changed: np.ndarray,
+    offsets: np.ndarray,
+    step_len: np.ndarray,
+    corner_a: np.ndarray,
+    corner_b: np.ndarray,
+    dist: np.ndarray,
+    succ: np.ndarray,
+    max_cleared: int,
+) -> tuple[int, int]:
+    """Bring a :func:`cost_to_go` field (``dist`` and its tree ``succ``) up to changed costs.
+
+    ``changed`` lists the cells whose passability or multiplier changed. The
+    ``*_mid`` map is the old and new one's worse case per cell (passable in both,
+    the larger multiplier): every move costs there at least what it did before
+    and at least what it does now. Two phases, each exact (Ramalingam and Reps
+    1996, the propagation D* Lite does incrementally):
+
+    1. costs that rose: every cell left with no neighbour that still gives it
+       its value on the mid map (its optimal paths all run through a move that
+       became dearer or illegal) is cleared to +inf; the cleared cells are
+       settled again by Dijkstra from their neighbours that kept their value,
+       which are still exact (their paths cost what they did and no cost fell),
+       giving the exact field of the mid map;
+    2. costs that fell: every cell a cheaper or new move leaves from is relaxed,
+       and the drops are propagated backwards by Dijkstra over the new map.
+
+    Returns (cells cleared in phase 1, cells settled in both phases), or (-1, 0)
+    with ``dist`` untouched (``succ`` still a valid tree for it) when phase 1
+    would clear more than ``max_cleared`` cells: recomputing is then cheaper.
+    """
+    n_off = offsets.shape[0]
+    n = dist.shape[0]
+    cleared = np.empty(1024, np.int32)
+    n_cleared = 0
+    mark = np.zeros(n, np.uint8) if changed.shape[0] > 0 else np.zeros(0, np.uint8)
+    heap_node = np.empty(1024, np.int32)
+    heap_key = np.empty(1024, np.float64)
+    heap_tie = np.empty(1024, np.float64)
+    no_index = np.empty(0, np.int32)
+    size = 0
+    # Phase 1: the candidates are the changed cells and their neighbours (whose
+    # moves into, past or out of them may have got dearer), taken in order of
+    # their old cost-to-go, so every cell a candidate could lean on is decided
+    # before it. A candidate keeps its value if some neighbour not cleared still
+    # gives it on the mid map (it then leans on that one); else it is cleared and
+    # the cells whose path ran through it become candidates.
+    for i in range(changed.shape[0]):
+        c = changed[i]
+        for k in range(n_off + 1):
+            u = c if k == n_off else c - offsets[k]
+            if dist[u] == np.inf or mark[u] != 0:
+                continue
+            mark[u] = 2  # queued
+            if size == heap_node.shape[0]:
+                heap_node, heap_key, heap_tie = _heap_grown(heap_node, heap_key, heap_tie, size)
+            _heap_push(heap_node, heap_key, heap_tie, no_index, size, u, dist[u], 0.0)
+            size += 1
+    while size > 0:
+        size -= 1
+        u = _heap_pop(heap_node, heap_key, heap_tie, no_index, size)
+        if mark[u] != 2:
+            continue
+        mark[u] = 0
+        if succ[u] < 0:
+            continue  # the goal
+        held = False
+        if passable_mid[u] != 0:
+            for k in range(n_off):
+                x = u + offsets[k]
+                if mark[x] == 1 or dist[x] == np.inf:
+                    continue
+                if dist[x] + _move_cost(passable_mid, mult_mid, u, k, offsets, step_len,
+                                        corner_a, corner_b) <= dist[u]:  # fmt: skip
+                    succ[u] = x
+                    held = True
+                    break
+        if held:
+            continue
+        mark[u] = 1
+        if n_cleared == max_cleared:
+            return -1, 0
+        if n_cleared == cleared.shape[0]:
+            cleared = _grown(cleared, n_cleared, 2 * n_cleared)
+        cleared[n_cleared] = u
+        n_cleared += 1
+        for k in range(n_off):
+            w = u - offsets[k]
+            if mark[w] == 0 and dist[w] != np.inf and succ[w] == u:
+                mark[w] = 2
+                if size == heap_node.shape[0]:
+                    heap_node, heap_key, heap_tie = _heap_grown(heap_node, heap_key, heap_tie,
+                                                                size)  # fmt: skip
+                _heap_push(heap_node, heap_key, heap_tie, no_index, size, w, dist[w], 0.0)
+                size += 1
+    for i in range(n_cleared):
+        dist[cleared[i]] = np.inf
+        succ[cleared[i]] = -1
+    for i in range(n_cleared):
+        u = cleared[i]
+        if passable_mid[u] == 0:
+            continue
+        for k in range(n_off):
+            v = u + offsets[k]
+            if dist[v] == np.inf:
+                continue
+            nd = dist[v] + _move_cost(passable_mid, mult_mid, u, k, offsets, step_len, corner_a,
+                                      corner_b)  # fmt: skip
+            if nd < dist[u]:
+                dist[u] = nd
+                succ[u] = v
+        if dist[u] != np.inf:
+            if size == heap_node.shape[0]:
+                heap_node, heap_key, heap_tie = _heap_grown(heap_node, heap_key, heap_tie, size)
+            _heap_push(heap_node, heap_key, heap_tie, no_index, size, u, dist[u], 0.0)
+            size += 1
+    settled, heap_node, heap_key, heap_tie = _settle_backwards(
+        passable_mid, mult_mid, offsets, step_len, corner_a, corner_b, dist, succ, heap_node,
+        heap_key, heap_tie, size,
+    )  # fmt: skip
+    # Phase 2: cells a changed cell lets leave more cheaply (entering it, passing its
+    # corner, or leaving from it) are relaxed, then the drops spread backwards.
+    size = 0
+    for i in range(changed.shape[0]):
+        c = changed[i]
+        for k in range(n_off + 1):
+            u = c if k == n_off else c - offsets[k]
+            if passable_new[u] == 0:
+                continue
+            for j in range(n_off):
+                v = u + offsets[j]
+                if dist[v] == np.inf:
+                    continue
+                nd = dist[v] + _move_cost(passable_new, mult_new, u, j, offsets, step_len,
+                                          corner_a, corner_b)  # fmt: skip
+                if nd < dist[u]:
+                    dist[u] = nd
+                    succ[u] = v
+                    if size == heap_node.shape[0]:
+                        heap_node, heap_key, heap_tie = _heap_grown(heap_node, heap_key,
+                                                                    heap_tie, size)  # fmt: skip
+                    _heap_push(heap_node, heap_key, heap_tie, no_index, size, u, nd, 0.0)
+                    size += 1
+    more, heap_node, heap_key, heap_tie = _settle_backwards(
+        passable_new, mult_new, offsets, step_len, corner_a, corner_b, dist, succ, heap_node,
+        heap_key, heap_tie, size,
+    )  # fmt: skip
+    return n_cleared, settled + more
 
 
 @njit(cache=True, nogil=True)

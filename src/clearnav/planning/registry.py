@@ -9,12 +9,16 @@ legal for the robot as Clearance A*'s.
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from types import MappingProxyType
 
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
 from clearnav._progress import ProgressCallback
-from clearnav.errors import ParameterError
+from clearnav.errors import MapError, OutOfBoundsError, ParameterError
 from clearnav.grid.clearance import ClearanceMap, Metric
 from clearnav.grid.navmap import NavigationMap
 from clearnav.grid.occupancy import OccupancyGrid, UnknownPolicy
@@ -29,16 +33,20 @@ from clearnav.planning.params import (
 from clearnav.planning.result import PlanResult
 from clearnav.planning.search import (
     CancelEvent,
+    FieldFate,
     GoalField,
     GridInput,
+    MapUpdate,
     _Prepared,
     _Workspace,
     astar,
     bfs,
+    changed_cells,
     clearance_astar,
     dijkstra,
     greedy_best_first,
     prepare,
+    repair_field,
     world_of,
 )
 
@@ -226,19 +234,26 @@ class GridPlanner:
         world = world_of(grid, unknown=unknown, min_clearance=min_clearance, clearance=clearance,
                          metric=metric, border_is_obstacle=border_is_obstacle,
                          needs_clearance=info.penalty)  # fmt: skip
-        self._prepared: _Prepared = prepare(
-            world,
-            planner=info.name,
-            connectivity=connectivity,
-            corner_cutting=corner_cutting,
-            heuristic=heuristic if info.heuristic else "zero",
-            g_weight=info.g_weight,
-            allow_inadmissible=allow_inadmissible or info.allow_inadmissible,
-            penalty=pen,
-            bfs=info.bfs,
-            jump_points=jump_points,
-        )
+        # What update_map needs to build the same world and search on another map.
+        self._nav = grid if isinstance(grid, NavigationMap) else None
+        self._world_args: dict[str, object] = {
+            "unknown": unknown, "min_clearance": min_clearance,
+            "metric": clearance.metric if clearance is not None else metric,
+            "border_is_obstacle": (clearance.border_is_obstacle if clearance is not None
+                                   else border_is_obstacle),
+            "needs_clearance": info.penalty,
+        }  # fmt: skip
+        self._prepare_args: dict[str, object] = {
+            "planner": info.name, "connectivity": connectivity,
+            "corner_cutting": corner_cutting,
+            "heuristic": heuristic if info.heuristic else "zero",
+            "g_weight": info.g_weight,
+            "allow_inadmissible": allow_inadmissible or info.allow_inadmissible,
+            "penalty": pen, "bfs": info.bfs, "jump_points": jump_points,
+        }  # fmt: skip
+        self._prepared: _Prepared = prepare(world, **self._prepare_args)  # type: ignore[arg-type]
         self.landmark_s = 0.0
+        self._landmarks = landmarks
         if landmarks and self._prepared.landmarks_apply():
             self._prepared, self.landmark_s = self._prepared.with_landmarks(landmarks)
         self._workspace = _Workspace(self._prepared.passable.shape[0])
@@ -334,6 +349,117 @@ class GridPlanner:
             f"{self._prepared.nb.offsets.size}-connected)"
         )
 
+    def update_map(self, grid: GridInput) -> MapUpdate:
+        """Plan on a changed map from now on, repairing the cached cost-to-go in place.
+
+        The new map must have the old one's shape; it is built into the same
+        world as the planner's first (a navigation map's policy and robot, a
+        plain grid's options), and the cells whose passability or step cost
+        changed are found by comparing the two. A cached goal field is then
+        repaired (:func:`~clearnav.planning._kernels.repair_cost_to_go`,
+        exact: it equals the field computed afresh on the new map), kept when
+        nothing it depends on changed, or dropped when its goal is now blocked.
+        Landmarks are recomputed when any cost changed.
+
+        Parameters
+        ----------
+        grid : NavigationMap, OccupancyGrid or (H, W) bool array
+            The new map. For a planner built on a navigation map, an
+            :class:`~clearnav.grid.OccupancyGrid` (or a bool array, given the
+            old grid's resolution and origin) is built into one with the old
+            map's policy and robot radius.
+
+        Returns
+        -------
+        MapUpdate
+            What changed and what the repair cost.
+
+        Raises
+        ------
+        MapError
+            The new map's shape differs from the old one's.
+        ParameterError, MemoryLimitError
+            As for the constructor.
+        """
+        t0 = time.perf_counter()
+        old = self._prepared
+        if isinstance(grid, NavigationMap):
+            shape = grid.grid.shape
+        elif isinstance(grid, OccupancyGrid):
+            shape = grid.shape
+        else:
+            shape = np.asarray(grid).shape
+        if tuple(shape) != old.world.grid.shape:
+            raise MapError(
+                f"update_map needs a map of the planner's shape {old.world.grid.shape} (H, W), "
+                f"got {tuple(shape)}; build a new GridPlanner for another map"
+            )
+        new_grid = grid
+        if self._nav is not None and not isinstance(grid, NavigationMap):
+            occ = (
+                grid
+                if isinstance(grid, OccupancyGrid)
+                else replace(old.world.grid, occupied=np.asarray(grid, dtype=bool), unknown=None)
+            )
+            new_grid = NavigationMap.build(occ, self._nav.params,
+                                           robot_radius_m=self._nav.robot_radius_m)  # fmt: skip
+        world = world_of(new_grid, **self._world_args)  # type: ignore[arg-type]
+        new = prepare(world, **self._prepare_args)  # type: ignore[arg-type]
+        changed = changed_cells(old, new)
+        landmark_s = 0.0
+        if old.lm_to.shape[0] and changed.shape[0]:
+            new, landmark_s = new.with_landmarks(self._landmarks)
+        elif old.lm_to.shape[0]:
+            new = replace(new, kernel=old.kernel, lm_to=old.lm_to, lm_from=old.lm_from)
+        t1 = time.perf_counter()
+        fate: FieldFate = "none"
+        cleared = settled = 0
+        if self._field is not None:
+            fate, cleared, settled = repair_field(old, new, changed, self._field)
+        t2 = time.perf_counter()
+        self._prepared = new
+        if isinstance(new_grid, NavigationMap):
+            self._nav = new_grid
+        self.landmark_s = landmark_s or self.landmark_s
+        return MapUpdate(cells_changed=int(changed.shape[0]), field=fate, cells_cleared=cleared,
+                         cells_settled=settled, map_ms=(t1 - t0) * 1e3 - landmark_s * 1e3,
+                         repair_ms=(t2 - t1) * 1e3, landmark_s=landmark_s)  # fmt: skip
+
+    def mark_cells(
+        self, *, blocked: ArrayLike | None = None, free: ArrayLike | None = None
+    ) -> MapUpdate:
+        """Mark cells occupied or free and plan on the result (see :meth:`update_map`).
+
+        Parameters
+        ----------
+        blocked, free : (N, 2) int array-like of ``[x, y]``, optional
+            Cells to make occupied, and cells to make free (known and unoccupied);
+            a cell in both ends up free.
+
+        Returns
+        -------
+        MapUpdate
+            As :meth:`update_map`'s.
+
+        Raises
+        ------
+        ParameterError
+            A cell list is not (N, 2) integers.
+        OutOfBoundsError
+            A cell lies outside the map.
+        """
+        grid = self._prepared.world.grid
+        occupied = np.array(grid.occupied)
+        unknown = np.array(grid.unknown)
+        for name, cells, value in (("blocked", blocked, True), ("free", free, False)):
+            if cells is None:
+                continue
+            xy = _cells_of(name, cells, grid)
+            occupied[xy[:, 1], xy[:, 0]] = value
+            if not value:
+                unknown[xy[:, 1], xy[:, 0]] = False
+        return self.update_map(replace(grid, occupied=occupied, unknown=unknown))
+
     def plan(
         self,
         start: tuple[int, int],
@@ -389,6 +515,27 @@ class GridPlanner:
         """
         return self._prepared.run(start, goal, max_expansions, 0.0, self._workspace, progress,
                                   cancel, self._field)  # fmt: skip
+
+
+def _cells_of(name: str, cells: ArrayLike, grid: OccupancyGrid) -> NDArray[np.int64]:
+    """``cells`` as an (N, 2) int64 array of in-map ``[x, y]``, or a typed error naming it."""
+    arr = np.asarray(cells)
+    if arr.size == 0:
+        return np.empty((0, 2), np.int64)
+    if arr.ndim == 1 and arr.shape[0] == 2:
+        arr = arr[None, :]
+    if arr.ndim != 2 or arr.shape[1] != 2 or not np.issubdtype(arr.dtype, np.integer):
+        raise ParameterError(
+            f"{name} must be (N, 2) integer cells [x, y], got shape {arr.shape} of {arr.dtype}"
+        )
+    out = arr.astype(np.int64)
+    bad = (out[:, 0] < 0) | (out[:, 0] >= grid.width) | (out[:, 1] < 0) | (out[:, 1] >= grid.height)
+    if np.any(bad):
+        x, y = out[int(np.argmax(bad))]
+        raise OutOfBoundsError(
+            f"{name} cell ({x}, {y}) lies outside the {grid.width}x{grid.height} map"
+        )
+    return out
 
 
 def _refuse(info: PlannerInfo, **given: object) -> None:

@@ -245,17 +245,115 @@ class GoalField:
     Set up empty; a query to a new goal only remembers the goal, a second query
     to it computes ``dist`` (float64 per padded cell, +inf where the goal cannot be
     reached), later ones walk down it. One goal at a time, so its memory is
-    bounded by 8 bytes per cell.
+    bounded by 12 bytes per cell (the field and its shortest-path tree, which lets
+    :meth:`GridPlanner.update_map` repair it when cells change).
     """
 
     def __init__(self) -> None:
         self.goal = -1
         self.dist: NDArray[np.float64] | None = None
+        # Each cell's next cell on its optimal path (-1: none), for repairs.
+        self.succ: NDArray[np.int32] | None = None
 
     def reset(self, goal: int) -> None:
         """Forget the field; ``goal`` is the one asked for now."""
         self.goal = goal
         self.dist = None
+        self.succ = None
+
+
+FieldFate = Literal["none", "kept", "repaired", "recomputed", "dropped"]
+# A repair that would clear more than this share of the passable cells recomputes
+# the field instead: a repaired cell costs about 5x a cell of a fresh backward
+# Dijkstra (benchmarks/bench_replan.py: 1.7 against 0.33 µs on 2048²).
+REPAIR_MAX_CLEARED = 0.2
+
+
+@dataclass(frozen=True)
+class MapUpdate:
+    """What :meth:`GridPlanner.update_map` did.
+
+    Attributes
+    ----------
+    cells_changed : int
+        Cells whose passability or step cost changed (after the clearance floor
+        and the penalty: one new obstacle changes the cells around it too).
+    field : {"none", "kept", "repaired", "recomputed", "dropped"}
+        The cached cost-to-go of the last goal: there was none, nothing it
+        depends on changed, it was repaired in place (exact for the new map),
+        recomputed (the change reached more than :data:`REPAIR_MAX_CLEARED` of
+        the map, where a fresh field is cheaper), or dropped because its goal is
+        no longer passable.
+    cells_cleared, cells_settled : int
+        The repair's work: cells whose cost-to-go was cleared because their path
+        ran through a dearer move, and cells settled again (both phases).
+    map_ms : float
+        Rebuilding the map side (clearance maps, floor, penalty arrays), ms.
+    repair_ms : float
+        Repairing the field, ms.
+    landmark_s : float
+        Recomputing the landmarks (0 without them, or when no cost changed), s.
+    """
+
+    cells_changed: int
+    field: FieldFate
+    cells_cleared: int
+    cells_settled: int
+    map_ms: float
+    repair_ms: float
+    landmark_s: float
+
+
+def changed_cells(old: _Prepared, new: _Prepared) -> NDArray[np.int64]:
+    """Padded flat indices of the cells whose passability or multiplier differs."""
+    diff = old.passable != new.passable
+    if old.step_mult.shape[0] or new.step_mult.shape[0]:
+        n = new.passable.shape[0]
+        a = old.step_mult if old.step_mult.shape[0] else np.ones(n)
+        b = new.step_mult if new.step_mult.shape[0] else np.ones(n)
+        diff |= a != b
+    return np.flatnonzero(diff)
+
+
+def repair_field(
+    old: _Prepared, new: _Prepared, changed: NDArray[np.int64], field: GoalField
+) -> tuple[FieldFate, int, int]:
+    """Bring ``field`` (computed on ``old``) up to ``new``'s costs: (fate, cleared, settled)."""
+    if field.dist is None or field.succ is None:
+        return "none", 0, 0
+    if changed.shape[0] == 0:
+        return "kept", 0, 0
+    if new.passable[field.goal] == 0:
+        field.reset(-1)
+        return "dropped", 0, 0
+    n = new.passable.shape[0]
+    if old.step_mult.shape[0] or new.step_mult.shape[0]:
+        a = old.step_mult if old.step_mult.shape[0] else np.ones(n)
+        b = new.step_mult if new.step_mult.shape[0] else np.ones(n)
+        mid_mult = np.maximum(a, b)
+        new_mult = b
+    else:
+        mid_mult = new_mult = _EMPTY
+    nb = new.nb
+    passable_cells = int(np.count_nonzero(new.passable))
+    cleared, settled = _kernels.repair_cost_to_go(
+        passable_mid=old.passable & new.passable, mult_mid=mid_mult,
+        passable_new=new.passable, mult_new=new_mult, changed=changed.astype(np.int32),
+        offsets=nb.offsets, step_len=nb.step_len, corner_a=nb.corner_a,
+        corner_b=nb.corner_b, dist=field.dist, succ=field.succ,
+        max_cleared=max(1, int(REPAIR_MAX_CLEARED * passable_cells)),
+    )  # fmt: skip
+    if cleared >= 0:
+        return "repaired", int(cleared), int(settled)
+    field.dist.fill(math.inf)
+    field.succ.fill(-1)
+    counter = np.zeros(2, dtype=np.int64)
+    _kernels.cost_to_go(
+        passable=new.passable, step_mult=new.step_mult, goal=field.goal, offsets=nb.offsets,
+        step_len=nb.step_len, corner_a=nb.corner_a, corner_b=nb.corner_b, dist=field.dist,
+        counter=counter, succ=field.succ,
+    )  # fmt: skip
+    return "recomputed", 0, int(counter[0])
 
 
 @dataclass(frozen=True, eq=False)
@@ -312,12 +410,13 @@ class _Prepared:
         lm_from = np.full((count, n), math.inf)
         counter = np.zeros(2, dtype=np.int64)
         nb = self.nb
+        no_tree = np.empty(0, np.int32)
 
         def field_from(source: int, forward: bool, out: NDArray[np.float64]) -> None:
             _kernels.cost_to_go(passable=self.passable, step_mult=self.step_mult, goal=source,
                                 offsets=nb.offsets, step_len=nb.step_len,
                                 corner_a=nb.corner_a, corner_b=nb.corner_b, dist=out,
-                                counter=counter, forward=forward)  # fmt: skip
+                                counter=counter, succ=no_tree, forward=forward)  # fmt: skip
 
         sizes = np.bincount(labels.ravel())
         sizes[0] = 0
@@ -423,17 +522,19 @@ class _Prepared:
         if field.dist is None:
             n = self.passable.shape[0]
             check_memory(MemoryEstimate(f"the cost-to-go field of a {self.world.grid.width}x"
-                                        f"{self.world.grid.height} map", n, 8 * n))  # fmt: skip
+                                        f"{self.world.grid.height} map", n, 12 * n))  # fmt: skip
             dist = np.full(n, math.inf)
+            succ = np.full(n, -1, np.int32)
             status = _kernels.cost_to_go(
                 passable=self.passable, step_mult=self.step_mult, goal=t_flat,
                 offsets=self.nb.offsets, step_len=self.nb.step_len, corner_a=self.nb.corner_a,
-                corner_b=self.nb.corner_b, dist=dist, counter=counter,
+                corner_b=self.nb.corner_b, dist=dist, counter=counter, succ=succ,
             )  # fmt: skip
             settled = int(counter[0])
             if status != _kernels.STATUS_FOUND:
                 return status, settled, math.inf
             field.dist = dist
+            field.succ = succ
         status, steps, cost = _kernels.follow_cost_to_go(
             passable=self.passable, step_mult=self.step_mult, dist=field.dist, start=s_flat,
             goal=t_flat, offsets=self.nb.offsets, step_len=self.nb.step_len,
