@@ -10,7 +10,7 @@ from __future__ import annotations
 import array
 import math
 from collections.abc import Callable, Iterator
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -317,3 +317,41 @@ def test_smooth_parameter_publishes_the_core_smoothed_path(system: System) -> No
         assert ClearanceField(nav).keeps(got, want.floor_m)
     finally:
         assert set_smooth("none").successful
+
+
+def test_a_new_map_of_the_same_geometry_repairs_the_planners_goal_field(system: System) -> None:
+    system.initial_pose(*START)
+    system.goal(*GOAL)
+    system.initial_pose(START[0] + 0.1, START[1])  # the second query to the goal: its field
+    original = load_map(MAP)
+    occupied = np.array(original.occupied)
+    # A box in the far corner of the start's room: the cells it shades from the goal
+    # are a small part of the map, so the field is repaired, not recomputed.
+    x, y = original.world_to_cell(0.8, 0.8)
+    occupied[y - 1 : y + 1, x - 1 : x + 1] = True
+    changed = replace(original, occupied=occupied)
+    publisher = system.probe.create_publisher(OccupancyGridMsg, "/map", topic_qos("/map"))
+    try:
+        assert system.spin_until(lambda: publisher.get_subscription_count() > 0)
+        msg = system.next_path(lambda: publisher.publish(grid_to_msg(TYPES, changed,
+                                                                     frame_id="map")))  # fmt: skip
+        update = system.planner.last_map_update
+        assert update is not None and update.field == "repaired" and update.cells_changed > 4
+        got = msg_to_path(msg)
+        nav = navigation_map(changed, ClearanceParams(), robot_radius_m=0.2)
+        start = (START[0] + 0.1, START[1])
+        want = plan(nav, changed.world_to_cell(*start), changed.world_to_cell(*GOAL))
+        assert want.found
+        assert float(np.hypot(*np.diff(got, axis=0).T).sum()) == pytest.approx(want.length_m)
+        cells = np.array([changed.world_to_cell(px, py) for px, py in got])
+        assert nav.passable[cells[:, 1], cells[:, 0]].all(), "a path cell below the floor"
+        # The original map back: repaired again, and the path is the first one's.
+        back = system.next_path(lambda: publisher.publish(grid_to_msg(TYPES, original,
+                                                                      frame_id="map")))  # fmt: skip
+        assert system.planner.last_map_update is not None
+        assert system.planner.last_map_update.field == "repaired"
+        _nav, first = _core_path(start, GOAL)
+        length = float(np.hypot(*np.diff(msg_to_path(back), axis=0).T).sum())
+        assert length == pytest.approx(first.length_m)
+    finally:
+        system.probe.destroy_publisher(publisher)

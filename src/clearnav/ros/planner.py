@@ -4,7 +4,10 @@ The paper's planner node on clearnav's planners:
 
 - /map (transient-local) builds the navigation map once per map (and again when
   a clearance or robot parameter changes), publishes it on /clearance_map for
-  RViz's costmap colour scheme, and replans;
+  RViz's costmap colour scheme, and replans; a new map of the same geometry
+  (size, resolution, origin) keeps the planner, whose cost-to-go of the goal is
+  repaired where cells changed (:meth:`~clearnav.planning.GridPlanner.update_map`),
+  so replans to the same goal stay O(path length);
 - the start is the latest of /initialpose and /odom (the robot itself when no
   initial pose was given; odom = map, the simulator's map→odom is the identity);
   each /initialpose replans;
@@ -50,6 +53,7 @@ from clearnav.messages import clearance_to_msg, msg_to_grid, path_to_msg, pose_t
 from clearnav.planning.params import PenaltyParams, SearchParams
 from clearnav.planning.registry import GridPlanner, plan
 from clearnav.planning.result import PlanResult
+from clearnav.planning.search import MapUpdate
 from clearnav.planning.smoothing import SmoothingParams, seeks_clearance, smooth_path
 from clearnav.robot.params import RobotParams
 from clearnav.ros._node import message_types, now_ns, run_node
@@ -79,6 +83,9 @@ class Planner(Node):
         self._field: ClearanceField | None = None  # the smoother's, for self._nav
         self._planner: GridPlanner | None = None
         self._planner_key: tuple[object, ...] | None = None
+        # What the last /map did to the planner kept from the one before (None: it
+        # was the first, or another geometry, and the planner was built anew).
+        self.last_map_update: MapUpdate | None = None
         self._start: tuple[float, float] | None = None
         self._goal: tuple[float, float] | None = None
         self._waiting = False  # a goal that waits for its first start
@@ -193,9 +200,26 @@ class Planner(Node):
             return plan(nav, s, g, search=search, penalty=penalty)
         key = (nav, search.planner, search.connectivity, search.corner_cutting,
                search.heuristic, penalty)  # fmt: skip
+        kept = self._planner
+        same_query = self._planner_key is not None and self._planner_key[1:] == key[1:]
+        if (
+            kept is not None
+            and same_query
+            and self._planner_key != key
+            and _same_frame(kept.grid, grid)
+        ):
+            # A new /map of the same geometry: the planner keeps its cost-to-go
+            # of the goal and repairs it where cells changed.
+            u = self.last_map_update = kept.update_map(nav)
+            self._planner_key = key
+            self.get_logger().info(
+                f"map update: {u.cells_changed} cells changed, goal field {u.field} "
+                f"({u.cells_settled} cells settled in {u.repair_ms:.1f} ms)"
+            )
         if self._planner is None or self._planner_key != key:
             self._planner = GridPlanner.from_params(nav, search, penalty)
             self._planner_key = key
+            self.last_map_update = None
         return self._planner.plan(s, g, max_expansions=search.max_expansions)
 
     def plan_world(
@@ -245,6 +269,12 @@ class Planner(Node):
             path_to_msg(self._types, path, stamp_ns=now_ns(self), frame_id=MAP_FRAME)
         )
         self.plans += 1
+
+
+def _same_frame(a: OccupancyGrid, b: OccupancyGrid) -> bool:
+    """Whether two grids cover the same cells: shape, resolution and origin."""
+    return (a.shape == b.shape and a.resolution_m == b.resolution_m
+            and (a.origin_x_m, a.origin_y_m) == (b.origin_x_m, b.origin_y_m))  # fmt: skip
 
 
 def _xy(frame: str, pose: Any, what: str, frames: tuple[str, ...]) -> tuple[float, float]:
