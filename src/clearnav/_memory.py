@@ -175,7 +175,7 @@ def plan_estimate(
 
     >>> e = plan_estimate((20000, 20000))
     >>> e.what, round(e.bytes_per_cell)
-    ('a 20000x20000 plan (clearance-astar)', 45)
+    ('a 20000x20000 plan (clearance-astar)', 42)
     """
     if planner not in _PLANNERS:
         raise ParameterError(f"planner must be one of {', '.join(_PLANNERS)}; got {planner!r}")

@@ -84,3 +84,25 @@ def test_the_priority_penalty_and_an_unreachable_start_never_use_a_wrong_field()
     for _ in range(3):
         assert q.plan((2, 2), (20, 20)).status is PlanStatus.NO_PATH
     assert q._field is not None and q._field.dist is not None  # built, and +inf at the start
+
+
+def test_a_budget_that_covers_the_map_uses_the_field_and_a_smaller_one_searches() -> None:
+    occ = np.zeros((40, 50), dtype=bool)
+    occ[5:35, 25] = True
+    p = GridPlanner(occ, "clearance-astar", weight=8.0)
+    goal = (45, 20)
+    cells = int(np.count_nonzero(~occ))
+    p.plan((2, 20), goal, max_expansions=cells)
+    built = p.plan((3, 20), goal, max_expansions=cells)  # settles every cell: within the budget
+    assert built.found and built.expansions == cells
+    walked = p.plan((2, 2), goal, max_expansions=cells)
+    assert walked.found and walked.expansions == len(walked.path_cells) - 1
+    # A smaller budget means a search of that size, field or not.
+    assert p.plan((2, 2), goal, max_expansions=5).status is PlanStatus.EXPANSION_LIMIT
+    fresh = GridPlanner(occ, "clearance-astar", weight=8.0, cache_goal=False).plan((2, 2), goal)
+    assert walked.cost == pytest.approx(fresh.cost, rel=1e-12)
+    # A budget short of the map never builds it.
+    q = GridPlanner(occ, "clearance-astar", weight=8.0)
+    q.plan((2, 20), goal, max_expansions=cells - 1)
+    q.plan((3, 20), goal, max_expansions=cells - 1)
+    assert q._field is not None and q._field.dist is None

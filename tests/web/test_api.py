@@ -34,6 +34,9 @@ UNLIMITED = Limits(requests_per_s=1e6, burst=1_000_000)
 
 # Timings differ between two runs of the same query.
 TIMINGS = {"time_ms", "clearance_ms"}
+# A query to an earlier one's goal, map and parameters is answered from the kept
+# planner's cost-to-go: the same path cost, and expansions count what that took.
+REPLANNED = TIMINGS | {"expansions"}
 
 OPEN_WORLD = {"map": "scenario:open-world", "start": [-8.9, -8.9], "goal": [9.1, 9.1]}
 
@@ -164,7 +167,7 @@ def test_plan_is_clearnav_plan_json(
     assert r.status_code == 200
     cli = cli_json(capsys, ["plan", "scenario:open-world", "--start", "-8.9", "-8.9", "--goal",
                             "9.1", "9.1", "--world", "--json", *flags])  # fmt: skip
-    assert without(r.json(), TIMINGS) == without(cli, TIMINGS)
+    assert without(r.json(), REPLANNED) == without(cli, REPLANNED)
 
 
 def test_plan_in_cells_is_the_cli_without_world(
@@ -175,6 +178,25 @@ def test_plan_in_cells_is_the_cli_without_world(
     cli = cli_json(capsys, ["plan", "scenario:dense", "--start", "3", "3", "--goal", "56", "56",
                             "--json"])  # fmt: skip
     assert without(got, TIMINGS) == without(cli, TIMINGS) and got["start"] == [3, 3]
+
+
+def test_a_replan_to_the_same_goal_walks_the_kept_cost_to_go(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    client = TestClient(create_app(limits=UNLIMITED))
+    goal = OPEN_WORLD["goal"]
+    answers = [client.post("/api/plan", json={**OPEN_WORLD, "start": start, "goal": goal}).json()
+               for start in ([-8.9, -8.9], [-8.5, -8.9], [-6.5, 2.1])]  # fmt: skip
+    first, built, walked = answers
+    assert all(a["status"] == "found" for a in answers)
+    assert built["expansions"] > first["expansions"]  # the field: every passable cell settled
+    assert walked["expansions"] == len(walked["path"]) - 1  # then a walk down it
+    cli = cli_json(capsys, ["plan", "scenario:open-world", "--start", "-6.5", "2.1", "--goal",
+                            "9.1", "9.1", "--world", "--json"])  # fmt: skip
+    assert walked["cost"] == pytest.approx(cli["cost"], rel=1e-12)
+    assert walked["path"] == cli["path"]
+    state = client.app.state  # type: ignore[attr-defined]
+    assert state.planners.hits == 2 and state.planners.misses == 1
 
 
 def test_no_path_and_expansion_limit_are_200_with_a_status(client: TestClient) -> None:
@@ -296,7 +318,7 @@ def test_path_downloads_as_json_and_csv(client: TestClient) -> None:
     assert [float(x), float(y)] == plan["path_world"][0] and [int(cx), int(cy)] == plan["path"][0]
     j = client.post("/api/path?format=json", json=OPEN_WORLD)
     assert "attachment" in j.headers["content-disposition"]
-    assert without(j.json(), TIMINGS) == without(plan, TIMINGS)
+    assert without(j.json(), REPLANNED) == without(plan, REPLANNED)
     assert client.post("/api/path?format=xml", json=OPEN_WORLD).status_code == 400
     none = client.post("/api/path", json={**OPEN_WORLD, "params": {"max_expansions": 3}})
     assert none.status_code == 404 and "expansion_limit" in none.json()["error"]

@@ -51,6 +51,7 @@ from clearnav.planning import (
     plan,
     warm_up,
 )
+from clearnav.planning.cache import PlannerCache
 from clearnav.planning.search import CancelEvent
 from clearnav.planning.smoothing import (
     PathShape,
@@ -257,6 +258,7 @@ def plan_from_args(
     resolution_source: str = "",
     stages: Stages | None = None,
     cancel: CancelEvent | None = None,
+    planners: PlannerCache | None = None,
 ) -> PlanOutcome:
     """Run the query the planner flags describe; validation errors propagate.
 
@@ -265,7 +267,9 @@ def plan_from_args(
     ``--no-memory-check``); the search draws a progress line on a terminal after a
     second (``--quiet``); ``stages`` continues the command's progress lines (default:
     new ones). ``cancel`` (a ``threading.Event``), set, stops the search with status
-    cancelled (the web server's time limit).
+    cancelled (the web server's time limit). ``planners`` (a server's
+    :class:`~clearnav.planning.cache.PlannerCache`) lends a kept planner, so a
+    query to the goal of the one before walks its cost-to-go field.
     """
     config = plan_config(args)
     start = to_cell(grid, args.start, args.world, "start")
@@ -275,9 +279,13 @@ def plan_from_args(
         with memory_policy(args), stages or plan_stages(args) as lines:
             check_memory(plan_estimate(grid.shape, config.search.planner))
             nav = build_navmap(grid, config, stage_callback(lines, "distance maps", "lines"))
-            result = plan(nav, start, goal, search=config.search, penalty=config.penalty,
-                          progress=stage_callback(lines, "search", "expansions"),
-                          cancel=cancel)  # fmt: skip
+            progress = stage_callback(lines, "search", "expansions")
+            if planners is not None and config.search.compat is None:
+                result = planners.plan(nav, config.search, config.penalty, start, goal,
+                                       progress=progress, cancel=cancel)  # fmt: skip
+            else:
+                result = plan(nav, start, goal, search=config.search, penalty=config.penalty,
+                              progress=progress, cancel=cancel)  # fmt: skip
             smoothed = None
             if result.found and config.smoothing.smooth != "none":
                 with lines.waiting(f"smoothing ({config.smoothing.smooth})"):

@@ -157,7 +157,10 @@ class GridPlanner:
     exact cost-to-go once (a backward Dijkstra, 8 bytes per cell, one goal kept),
     and every later query to it, from any start, walks down that field in
     O(path length) with the same optimal cost (``cache_goal=False`` turns it off;
-    queries with ``max_expansions`` and the priority penalty never use it).
+    the priority penalty never uses it, nor a query whose ``max_expansions`` is
+    smaller than the map's passable cells).
+    :meth:`update_map` and :meth:`mark_cells` change the map under the planner and
+    repair the field in place.
 
     ``landmarks=K`` (Clearance A* with the path or inflation penalty) places K
     landmarks farthest-first and computes the exact costs to and from each (2K

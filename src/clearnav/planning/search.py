@@ -376,6 +376,11 @@ class _Prepared:
     lm_to: NDArray[np.float64] = field(default_factory=lambda: np.empty((0, 0)))
     lm_from: NDArray[np.float64] = field(default_factory=lambda: np.empty((0, 0)))
 
+    @cached_property
+    def passable_cells(self) -> int:
+        """How many cells the search may enter."""
+        return int(np.count_nonzero(self.passable))
+
     def landmarks_apply(self) -> bool:
         """Whether landmarks can sharpen this configuration's heuristic.
 
@@ -448,7 +453,8 @@ class _Prepared:
         ``field`` (a planner's :class:`GoalField`) reuses the exact cost-to-go of a
         goal asked for again: the second query to the same goal computes it once
         (a backward Dijkstra over the map), every later one walks down it in
-        O(path length); a query without a budget only, on an optimal cost model.
+        O(path length); on an optimal cost model, and with ``max_expansions`` only
+        when the map's passable cells fit within it.
 
         ``workspace`` lends the search arrays (reused between a planner's queries, so
         their pages are not faulted in again); without one they are allocated here.
@@ -470,11 +476,16 @@ class _Prepared:
         ws = workspace if workspace is not None else _Workspace(self.passable.shape[0])
         # [0]: expansions so far, written by the kernel; [1]: 1 asks it to stop.
         counter = np.zeros(2, dtype=np.int64)
-        use_field = (field is not None and max_expansions is None and self.optimal
-                     and self.prio_add.shape[0] == 0 and self.kernel != "bfs")  # fmt: skip
+        use_field = (field is not None and self.optimal and self.prio_add.shape[0] == 0
+                     and self.kernel != "bfs")  # fmt: skip
         if use_field and field is not None and field.goal != t_flat:
             field.reset(t_flat)
             use_field = False
+        if use_field and max_expansions is not None:
+            # Building the field settles every reachable cell: a budget that covers
+            # them all lets the query use it (a search within the budget could not
+            # settle more), a smaller one keeps its meaning: a search of that size.
+            use_field = self.passable_cells <= budget
         search = self._follow if use_field else self._search
         if progress is None and cancel is None:
             status, expansions, cost = search(ws, s_flat, t_flat, budget, counter, field)

@@ -31,6 +31,7 @@ from clearnav.cli._flags import resolve
 from clearnav.cli.plan import PlanOutcome, outcome_json, plan_from_args
 from clearnav.control import make_controller
 from clearnav.errors import ClearnavError, MemoryLimitError
+from clearnav.planning.cache import PlannerCache
 from clearnav.robot import RobotState
 from clearnav.sim import SimParams, SimResult, simulate
 from clearnav.web._errors import WebError
@@ -64,11 +65,14 @@ class Query:
 
     ``cancel``, set from another thread, stops the request's search (status
     cancelled); the server sets it when the time limit passes or the client leaves.
+    ``planners`` is the server's :class:`~clearnav.planning.cache.PlannerCache`:
+    a request to the goal of an earlier one walks its cost-to-go field.
     """
 
     entry: MapEntry
     args: argparse.Namespace
     cancel: threading.Event = field(default_factory=threading.Event, compare=False)
+    planners: PlannerCache | None = field(default=None, compare=False)
 
 
 def _pair(name: str, value: Any, sizes: tuple[int, ...]) -> list[float]:
@@ -82,7 +86,9 @@ def _pair(name: str, value: Any, sizes: tuple[int, ...]) -> list[float]:
     raise WebError(400, f"{name} must be a list of {what}, got {value!r}")
 
 
-def query_of(body: Any, command: str, maps: MapStore, limits: Limits) -> Query:
+def query_of(
+    body: Any, command: str, maps: MapStore, limits: Limits, planners: PlannerCache | None = None
+) -> Query:
     """Check a request body and build ``clearnav COMMAND``'s namespace from it.
 
     ``params`` keys are the public names (``lambda``, ``robot_radius``, as in a
@@ -131,7 +137,7 @@ def query_of(body: Any, command: str, maps: MapStore, limits: Limits) -> Query:
                             f"{limits.max_expansions}")  # fmt: skip
     args.map = entry.id
     args.start, args.goal, args.world = start, goal, not cells
-    return Query(entry, args)
+    return Query(entry, args, planners=planners)
 
 
 def _answer(fn: Any, *args: Any) -> Any:
@@ -156,7 +162,7 @@ def _plain(message: str) -> str:
 
 def _plan(q: Query) -> PlanOutcome:
     outcome: PlanOutcome = _answer(plan_from_args, q.args, q.entry.grid, q.entry.resolution_source,
-                                   None, q.cancel)  # fmt: skip
+                                   None, q.cancel, q.planners)  # fmt: skip
     return outcome
 
 
@@ -182,7 +188,8 @@ def _simulate(q: Query) -> tuple[dict[str, Any], SimResult | None, PlanOutcome]:
     sim_params = _answer(resolve, args, SimParams)
     name, controller_params = _answer(chosen_controller, args)
     planned = _answer(plan_from_args, argparse.Namespace(**{**vars(args), "start": args.start[:2]}),
-                      q.entry.grid, q.entry.resolution_source, None, q.cancel)  # fmt: skip
+                      q.entry.grid, q.entry.resolution_source, None, q.cancel,
+                      q.planners)  # fmt: skip
     result = None
     if planned.result.found:
         path = simulate_cmd.followed_path(planned)

@@ -72,6 +72,10 @@ never a 500 with a traceback.
     blocked or the robot does not fit, a bad or unknown parameter named as the CLI
     names it). ``max_expansions`` is set to the server's budget when not given, and a
     larger one is refused; a plan that runs past the server's time limit is a 503.
+    The server keeps a planner per map and parameters recently used: a request to
+    the goal of the one before builds that goal's exact cost-to-go (its
+    ``expansions`` then count every passable cell) and the ones after walk down it
+    (``expansions`` = the steps walked), with the same optimal cost as a search.
 
 ``POST /api/simulate``
     Body as for plan, ``start`` may be ``[x, y, yaw_rad]``; ``params`` also takes the
@@ -121,6 +125,7 @@ except ImportError as exc:  # pragma: no cover - exercised only without the extr
 
 from clearnav.errors import ClearnavError
 from clearnav.grid.navmap import ClearanceParams, navigation_map
+from clearnav.planning.cache import PlannerCache
 from clearnav.robot.params import RobotParams
 from clearnav.web._errors import WebError
 from clearnav.web._images import clearance_png, occupancy_png
@@ -223,6 +228,10 @@ def create_app(maps_dir: Path | None = None, limits: Limits | None = None) -> Fa
                   redoc_url=None, swagger_ui_oauth2_redirect_url=None)  # fmt: skip
     app.state.maps = maps
     app.state.limits = lim
+    # One kept planner per map and configuration a worker may be using, and as many
+    # again recently used: a replan to the same goal walks its cost-to-go field.
+    app.state.planners = planners = PlannerCache(max_planners=2 * lim.workers,
+                                                 max_cells=2 * lim.max_cells)  # fmt: skip
 
     async def off_loop(fn: Callable[..., T], *args: Any, search: Searching | None = None) -> T:
         """``fn(*args)`` on the pool, answered with a 503 past the time limit.
@@ -254,7 +263,7 @@ def create_app(maps_dir: Path | None = None, limits: Limits | None = None) -> Fa
                 search[1].cancel.set()
 
     async def query(request: Request, command: str) -> Query:
-        return query_of(await _json_body(request, 1_000_000), command, maps, lim)
+        return query_of(await _json_body(request, 1_000_000), command, maps, lim, planners)
 
     @app.exception_handler(WebError)
     async def web_error(_request: Request, exc: WebError) -> JSONResponse:
