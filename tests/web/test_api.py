@@ -193,8 +193,9 @@ def test_a_replan_to_the_same_goal_walks_the_kept_cost_to_go(
     assert walked["expansions"] == len(walked["path"]) - 1  # then a walk down it
     cli = cli_json(capsys, ["plan", "scenario:open-world", "--start", "-6.5", "2.1", "--goal",
                             "9.1", "9.1", "--world", "--json"])  # fmt: skip
+    # The same optimal cost; of equally cheap paths the walk may take another.
     assert walked["cost"] == pytest.approx(cli["cost"], rel=1e-12)
-    assert walked["path"] == cli["path"]
+    assert walked["path"][0] == cli["path"][0] and walked["path"][-1] == cli["path"][-1]
     state = client.app.state  # type: ignore[attr-defined]
     assert state.planners.hits == 2 and state.planners.misses == 1
 

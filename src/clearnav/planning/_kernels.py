@@ -1189,54 +1189,23 @@ def repair_cost_to_go(
 
 
 @njit(cache=True, nogil=True)
-def follow_cost_to_go(
-    passable: np.ndarray,
-    step_mult: np.ndarray,
-    dist: np.ndarray,
-    start: int,
-    goal: int,
-    offsets: np.ndarray,
-    step_len: np.ndarray,
-    corner_a: np.ndarray,
-    corner_b: np.ndarray,
-    parent: np.ndarray,
-) -> tuple[int, int, float]:
-    """Walk from ``start`` down a :func:`cost_to_go` field to its goal, linking ``parent``.
+def follow_tree(succ: np.ndarray, start: int, goal: int, parent: np.ndarray) -> tuple[int, int]:
+    """Walk from ``start`` along a cost-to-go field's tree ``succ`` to its goal, linking ``parent``.
 
-    Each step takes the legal move minimising its cost plus the cost-to-go of the
-    cell it enters (the first such move on ties): an optimal path, found in
-    O(path length). Returns (status, steps, cost).
+    One read per step, so a walk over a field that has left the processor's caches
+    costs a cache miss per step, where choosing the best neighbour from the field
+    would read three arrays around every cell (each tree move is optimal: the
+    cost is the field's value at ``start``). Returns (status, steps).
     """
-    if dist[start] == np.inf:
-        return STATUS_NO_PATH, 0, np.inf
-    use_mult = step_mult.shape[0] > 0
-    n_off = offsets.shape[0]
     parent[start] = -1
     node = start
     steps = 0
-    cost = 0.0
-    limit = dist.shape[0]
+    limit = succ.shape[0]
     while node != goal:
-        best = np.inf
-        best_nb = -1
-        best_step = 0.0
-        for k in range(n_off):
-            nb = node + offsets[k]
-            if passable[nb] == 0 or dist[nb] == np.inf:
-                continue
-            ca = corner_a[k]
-            if ca != 0 and (passable[node + ca] == 0 or passable[node + corner_b[k]] == 0):
-                continue
-            step = step_len[k] * (step_mult[nb] if use_mult else 1.0)
-            total = step + dist[nb]
-            if total < best:
-                best = total
-                best_nb = nb
-                best_step = step
-        if best_nb == -1 or steps >= limit:
-            return STATUS_NO_PATH, steps, np.inf  # cannot happen on a consistent field
-        parent[best_nb] = node
-        node = best_nb
-        cost += best_step
+        nxt = succ[node]
+        if nxt < 0 or steps >= limit:
+            return STATUS_NO_PATH, steps
+        parent[nxt] = node
+        node = nxt
         steps += 1
-    return STATUS_FOUND, steps, cost
+    return STATUS_FOUND, steps

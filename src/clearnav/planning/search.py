@@ -546,12 +546,11 @@ class _Prepared:
                 return status, settled, math.inf
             field.dist = dist
             field.succ = succ
-        status, steps, cost = _kernels.follow_cost_to_go(
-            passable=self.passable, step_mult=self.step_mult, dist=field.dist, start=s_flat,
-            goal=t_flat, offsets=self.nb.offsets, step_len=self.nb.step_len,
-            corner_a=self.nb.corner_a, corner_b=self.nb.corner_b, parent=ws.parent,
-        )  # fmt: skip
-        return status, settled or steps, cost
+        cost = float(field.dist[s_flat])
+        if field.succ is None or not math.isfinite(cost):
+            return _kernels.STATUS_NO_PATH, settled, math.inf
+        status, steps = _kernels.follow_tree(field.succ, s_flat, t_flat, ws.parent)
+        return status, settled or steps, cost if status == _kernels.STATUS_FOUND else math.inf
 
     def _search(
         self,
