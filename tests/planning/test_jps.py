@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from clearnav.errors import ParameterError
+from clearnav.errors import ParameterError, RequestError
 from clearnav.grid import ClearanceParams, OccupancyGrid, navigation_map
 from clearnav.planning import GridPlanner, PlanStatus, SearchParams, astar, plan
 from tests.support.oracles import dijkstra_cost, path_is_legal
@@ -91,3 +91,99 @@ def test_jps_path_is_every_cell_and_the_budget_is_a_status() -> None:
     assert (steps.max(axis=1) == 1).all()  # one cell per step, no jumps left in
     short = astar(grid, (0, 20), (59, 20), max_expansions=2)
     assert short.status is PlanStatus.EXPANSION_LIMIT and short.expansions == 2
+
+
+# -- JPS+ (precomputed jump distances) ----------------------------------------------
+
+
+def _brute_table(passable: np.ndarray, width_p: int) -> np.ndarray:
+    """The oracle: every cell's jump distances by stepping cell by cell with the JPS rules."""
+    from clearnav.planning import _kernels
+
+    n = passable.shape[0]
+    out = np.zeros((n, 8), np.int64)
+    for cell in np.flatnonzero(passable):
+        for d, (dx, dy) in enumerate(_kernels.JPS_DIRS):
+            step = int(dy) * width_p + int(dx)
+            c, k, hit = int(cell), 0, False
+            while not hit:
+                if dx and dy and (not passable[c + dx] or not passable[c + dy * width_p]):
+                    break  # the diagonal step would cut a corner
+                if not passable[c + step]:
+                    break
+                back, c, k = c, c + step, k + 1
+                if dx and dy:  # a diagonal stops where a straight jump finds a jump point
+                    scan = np.zeros(1, np.int64)
+                    hit = (_kernels._jps_straight(passable, width_p, c, int(dx), 0, -1, scan) != -1
+                           or _kernels._jps_straight(passable, width_p, c, 0, int(dy), -1, scan)
+                           != -1)  # fmt: skip
+                else:  # a straight way stops beside a blocked cell behind a free one
+                    side = int(dx) * width_p + int(dy)
+                    hit = bool((passable[c + side] and not passable[back + side])
+                               or (passable[c - side] and not passable[back - side]))  # fmt: skip
+            out[cell, d] = k if hit else -k
+    return out
+
+
+@settings(max_examples=80, deadline=None)
+@given(grids_with_endpoints(max_side=16, max_density=0.45))
+def test_the_jump_table_holds_the_first_jump_point_or_the_free_run(
+    case: tuple[np.ndarray, tuple[int, int], tuple[int, int]],
+) -> None:
+    grid, _start, _goal = case
+    p = GridPlanner(grid, "astar", jump_points="on", cache_goal=False)
+    prep, _ = p._prepared.with_jump_table()
+    width_p = grid.shape[1] + 2
+    want = _brute_table(prep.passable, width_p)
+    inside = np.flatnonzero(prep.passable)
+    np.testing.assert_array_equal(prep.jump_table[inside].astype(np.int64), want[inside])
+
+
+@settings(max_examples=200, deadline=None)
+@given(grids_with_endpoints(max_side=24, max_density=0.5), st.integers(0, 2**32 - 1),
+       st.sampled_from([0.0, 1.0, 1.5]))  # fmt: skip
+def test_jps_plus_finds_the_same_jump_points_and_path_as_jps(
+    case: tuple[np.ndarray, tuple[int, int], tuple[int, int]], seed: int, d_min: float
+) -> None:
+    grid, start, goal = case
+    plain = GridPlanner(grid, "astar", jump_points="on", cache_goal=False, jump_table=False,
+                        min_clearance=d_min)  # fmt: skip
+    plus = GridPlanner(grid, "astar", jump_points="on", cache_goal=False, min_clearance=d_min)
+    free = np.argwhere(plain._prepared.passable.reshape(grid.shape[0] + 2, -1)[1:-1, 1:-1] > 0)
+    if len(free) == 0:
+        return
+    rng = np.random.default_rng(seed)
+    queries = [(tuple(int(v) for v in free[rng.integers(len(free))][::-1]),
+                tuple(int(v) for v in free[rng.integers(len(free))][::-1])) for _ in range(4)]  # fmt: skip
+    for s, g in [(start, goal), *queries]:
+        try:
+            a = plain.plan(s, g)
+        except RequestError:  # below the floor
+            continue
+        b = plus.plan(s, g)
+        assert a.status is b.status and a.expansions == b.expansions
+        np.testing.assert_array_equal(a.path_cells, b.path_cells)
+    assert plus._prepared.jump_table.shape[0] > 0  # built at the second query
+    assert plain._prepared.jump_table.shape[0] == 0
+
+
+def test_the_jump_table_is_built_on_the_second_query_and_rebuilt_when_the_map_changes() -> None:
+    occ = np.zeros((40, 60), dtype=bool)
+    occ[10:30, 30] = True
+    p = GridPlanner(occ, "astar", cache_goal=False)
+    assert p._prepared.kernel == "jps"
+    p.plan((2, 20), (57, 20))
+    assert p._prepared.jump_table.shape[0] == 0 and p.jump_table_s == 0.0
+    p.plan((2, 21), (57, 20))
+    table = p._prepared.jump_table
+    assert table.shape == (42 * 62, 8) and table.dtype == np.int16 and p.jump_table_s > 0
+    p.mark_cells(blocked=[(30, 5)])
+    assert p._prepared.jump_table is not table  # rebuilt for the new map
+    fresh = GridPlanner(p.grid.occupied, "astar", cache_goal=False, jump_table=False)
+    a, b = p.plan((2, 5), (57, 5)), fresh.plan((2, 5), (57, 5))
+    np.testing.assert_array_equal(a.path_cells, b.path_cells)
+    same = p._prepared.jump_table
+    p.update_map(p.grid)
+    assert p._prepared.jump_table is same  # nothing changed: kept
+    with pytest.raises(ParameterError, match="jump_table must be True or False, got 1"):
+        GridPlanner(occ, "astar", jump_table=1)  # type: ignore[arg-type]

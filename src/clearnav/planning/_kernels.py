@@ -765,8 +765,13 @@ def jump_point_search(
     parent: np.ndarray,
     pos: np.ndarray,
     counter: np.ndarray,
+    table: np.ndarray,
 ) -> tuple[int, int, np.ndarray, int]:
     """A* (Dijkstra with ``h_kind = 0``) over jump points, uniform costs, no corner cutting.
+
+    ``table`` (N, 8), when it has rows, is the map's :func:`jump_table`: every jump
+    is then a lookup (JPS+), with the same jump points, so the same path; with
+    zero rows the jumps scan the grid.
 
     Same optimal cost as :func:`best_first_search` on the 8-neighbourhood without
     corner cutting and unit step multipliers; ``expansions`` counts jump points.
@@ -791,6 +796,7 @@ def jump_point_search(
     touched = np.empty(1024, np.int32)
     touched[0] = start
     n_touched = 1
+    use_table = table.shape[0] > 0
 
     g[start] = 0.0
     parent[start] = -1
@@ -850,7 +856,12 @@ def jump_point_search(
         for k in range(n_dirs):
             ddx = dirs_x[k]
             ddy = dirs_y[k]
-            if ddx != 0 and ddy != 0:
+            if use_table:
+                if ddx != 0 and ddy != 0:
+                    jp = _plus_diagonal(table, width_p, node, ddx, ddy, goal)
+                else:
+                    jp = _plus_straight(table, width_p, node, ddx, ddy, goal)
+            elif ddx != 0 and ddy != 0:
                 jp = _jps_diagonal(passable, width_p, node, ddx, ddy, goal, scan)
             else:
                 jp = _jps_straight(passable, width_p, node, ddx, ddy, goal, scan)
@@ -879,6 +890,123 @@ def jump_point_search(
                 h = heap_h[q]
                 _heap_decrease_key(heap_node, heap_f, heap_h, pos, jp, tg + h, h)
     return STATUS_NO_PATH, expansions, touched, n_touched
+
+
+# -- JPS+: jump distances precomputed (Rabin & Silva, "JPS+: An Extreme A* Speed
+# Optimization for Static Uniform Cost Grids", Game AI Pro 2, 2015) ---------------
+#
+# ``table[n, d]`` for direction d of ``JPS_DIRS`` is k > 0 when the first jump
+# point from n that way (as _jps_straight / _jps_diagonal find it, the goal apart)
+# is k steps away, else -w, w >= 0 the legal steps before the way is blocked. A
+# query then jumps in O(1): the goal only adds the rows and columns it lies on.
+
+JPS_DIRS = np.array([[1, 0], [-1, 0], [0, 1], [0, -1], [1, 1], [1, -1], [-1, 1], [-1, -1]],
+                    dtype=np.int64)  # fmt: skip
+
+
+@njit(cache=True, inline="always")
+def _dir_index(dx: int, dy: int) -> int:
+    """The row of ``JPS_DIRS`` holding (dx, dy)."""
+    if dy == 0:
+        return 0 if dx > 0 else 1
+    if dx == 0:
+        return 2 if dy > 0 else 3
+    if dx > 0:
+        return 4 if dy > 0 else 5
+    return 6 if dy > 0 else 7
+
+
+@njit(cache=True, nogil=True)
+def jump_table(passable: np.ndarray, width_p: int, table: np.ndarray) -> None:
+    """Fill ``table`` (N, 8), int16 or int32, with every passable cell's jump distances.
+
+    One pass per direction, each cell from the one a step ahead of it (so the
+    cells ahead are done first): O(8 N), straight directions before diagonals,
+    which stop where a straight jump from the cell they reach would find one.
+    """
+    height_p = passable.shape[0] // width_p
+    for d in range(8):
+        dx = JPS_DIRS[d, 0]
+        dy = JPS_DIRS[d, 1]
+        step = dy * width_p + dx
+        side = dx * width_p + dy
+        y0, y1, ys = (height_p - 2, 0, -1) if dy > 0 else (1, height_p - 1, 1)
+        x0, x1, xs = (width_p - 2, 0, -1) if dx > 0 else (1, width_p - 1, 1)
+        dh = _dir_index(dx, 0) if dx != 0 else 0
+        dv = _dir_index(0, dy) if dy != 0 else 0
+        for y in range(y0, y1, ys):
+            for x in range(x0, x1, xs):
+                n = y * width_p + x
+                if passable[n] == 0:
+                    table[n, d] = 0
+                    continue
+                m = n + step
+                if dx != 0 and dy != 0:
+                    if passable[n + dx] == 0 or passable[n + dy * width_p] == 0 or passable[m] == 0:
+                        table[n, d] = 0
+                        continue
+                    jumps = table[m, dh] > 0 or table[m, dv] > 0
+                else:
+                    if passable[m] == 0:
+                        table[n, d] = 0
+                        continue
+                    jumps = (passable[m + side] != 0 and passable[n + side] == 0) or (
+                        passable[m - side] != 0 and passable[n - side] == 0
+                    )
+                if jumps:
+                    table[n, d] = 1
+                else:
+                    t = table[m, d]
+                    table[n, d] = t + 1 if t > 0 else t - 1
+
+
+@njit(cache=True, inline="always")
+def _plus_straight(table: np.ndarray, width_p: int, node: int, dx: int, dy: int,
+                   goal: int) -> int:  # fmt: skip
+    """:func:`_jps_straight` from the table: the jump point, the goal on the way, or -1."""
+    t = int(table[node, _dir_index(dx, dy)])
+    reach = t if t > 0 else -t
+    x = node % width_p
+    y = node // width_p
+    gx = goal % width_p
+    gy = goal // width_p
+    if dy == 0:
+        if gy == y and (gx - x) * dx > 0 and abs(gx - x) <= reach:
+            return goal
+    elif gx == x and (gy - y) * dy > 0 and abs(gy - y) <= reach:
+        return goal
+    if t > 0:
+        return node + t * (dy * width_p + dx)
+    return -1
+
+
+@njit(cache=True, inline="always")
+def _plus_diagonal(table: np.ndarray, width_p: int, node: int, dx: int, dy: int,
+                   goal: int) -> int:  # fmt: skip
+    """:func:`_jps_diagonal` from the table (see :func:`_plus_straight`)."""
+    t = int(table[node, _dir_index(dx, dy)])
+    reach = t if t > 0 else -t
+    best = t if t > 0 else reach + 1
+    x = node % width_p
+    y = node // width_p
+    gx = goal % width_p
+    gy = goal // width_p
+    diag = dy * width_p + dx
+    i = (gy - y) * dy  # steps to the goal's row, where the way may turn to it
+    if 1 <= i < best:
+        m = node + i * diag
+        ahead = (gx - (x + i * dx)) * dx
+        if ahead == 0 or (ahead > 0 and ahead <= abs(int(table[m, _dir_index(dx, 0)]))):
+            best = i
+    i = (gx - x) * dx  # steps to the goal's column
+    if 1 <= i < best:
+        m = node + i * diag
+        ahead = (gy - (y + i * dy)) * dy
+        if ahead == 0 or (ahead > 0 and ahead <= abs(int(table[m, _dir_index(0, dy)]))):
+            best = i
+    if best <= reach:
+        return node + best * diag
+    return -1
 
 
 @njit(cache=True, nogil=True)

@@ -168,6 +168,11 @@ class GridPlanner:
     query's heuristic is then also at least the ALT bound (Goldberg & Harrelson
     2005), admissible and consistent for the directed penalised costs, so paths
     stay optimal with fewer expansions. Ignored where it does not apply.
+    ``jump_table`` (default True): where the planner runs jump point search, its
+    second query first precomputes every cell's jump distances (JPS+, Rabin &
+    Silva 2015: 16 bytes per cell, ``jump_table_s`` seconds, O(8 N)); every jump
+    is then a lookup, with the same jump points and paths: 1.1-13x faster per
+    query on the MovingAI maps (benchmarks/bench_jps.py).
     ``inflation_radius``, ``cost_scaling_factor`` and ``cost_travel_multiplier``
     (default: :class:`~clearnav.planning.PenaltyParams`'s, Nav2's) are read by
     ``penalty="inflation"`` only.
@@ -204,8 +209,11 @@ class GridPlanner:
         jump_points: JumpPoints = SearchParams.jump_points,
         cache_goal: bool = True,
         landmarks: int = 0,
+        jump_table: bool = True,
     ) -> None:
         info = planner_info(planner)
+        if not isinstance(jump_table, bool):
+            raise ParameterError(f"jump_table must be True or False, got {jump_table!r}")
         if (
             isinstance(landmarks, bool)
             or not isinstance(landmarks, int)
@@ -261,6 +269,9 @@ class GridPlanner:
             self._prepared, self.landmark_s = self._prepared.with_landmarks(landmarks)
         self._workspace = _Workspace(self._prepared.passable.shape[0])
         self._field = GoalField() if cache_goal else None
+        self._jump_table = jump_table
+        self._queries = 0
+        self.jump_table_s = 0.0
         self._penalty = pen
         self.planner = info.name
 
@@ -414,6 +425,11 @@ class GridPlanner:
             new, landmark_s = new.with_landmarks(self._landmarks)
         elif old.lm_to.shape[0]:
             new = replace(new, kernel=old.kernel, lm_to=old.lm_to, lm_from=old.lm_from)
+        if old.jump_table.shape[0] and new.kernel == "jps":
+            if changed.shape[0]:
+                new, self.jump_table_s = new.with_jump_table()
+            else:
+                new = replace(new, jump_table=old.jump_table)
         t1 = time.perf_counter()
         fate: FieldFate = "none"
         cleared = settled = 0
@@ -516,6 +532,11 @@ class GridPlanner:
         InsufficientClearanceError
             ``start`` or ``goal`` is below the clearance floor.
         """
+        p = self._prepared
+        if self._jump_table and p.kernel == "jps" and p.jump_table.shape[0] == 0:
+            self._queries += 1
+            if self._queries >= 2:  # a planner that serves many queries: JPS+
+                self._prepared, self.jump_table_s = p.with_jump_table()
         return self._prepared.run(start, goal, max_expansions, 0.0, self._workspace, progress,
                                   cancel, self._field)  # fmt: skip
 

@@ -90,6 +90,7 @@ __all__ = [
 GridInput = NavigationMap | OccupancyGrid | ArrayLike
 
 _EMPTY = np.empty(0, dtype=np.float64)
+_NO_TABLE = np.empty((0, 8), dtype=np.int16)
 
 Kernel = Literal["monotone", "best_first", "bfs", "jps"]
 
@@ -375,6 +376,26 @@ class _Prepared:
     # Landmarks' exact costs to and from every padded cell, (K, N); K = 0 for none.
     lm_to: NDArray[np.float64] = field(default_factory=lambda: np.empty((0, 0)))
     lm_from: NDArray[np.float64] = field(default_factory=lambda: np.empty((0, 0)))
+    # JPS+'s jump distances, (N, 8) int16 (int32 on maps over 32 766 cells a side);
+    # no rows: the jumps scan the grid.
+    jump_table: NDArray[np.integer] = field(default_factory=lambda: _NO_TABLE)
+
+    def with_jump_table(self) -> tuple[_Prepared, float]:
+        """A copy whose jump point search reads precomputed jump distances (JPS+), and the seconds.
+
+        16 bytes per cell (32 on maps wider or taller than 32 766 cells), one pass
+        over the map per direction; the same jump points, so the same paths.
+        """
+        t0 = time.perf_counter()
+        n = self.passable.shape[0]
+        g = self.world.grid
+        dtype = np.int16 if max(g.width, g.height) < 32_766 else np.int32
+        size = np.dtype(dtype).itemsize
+        check_memory(MemoryEstimate(f"the jump distances of a {g.width}x{g.height} map", n,
+                                    8 * size * n))  # fmt: skip
+        table = np.empty((n, 8), dtype=dtype)
+        _kernels.jump_table(self.passable, g.width + 2, table)
+        return replace(self, jump_table=table), time.perf_counter() - t0
 
     @cached_property
     def passable_cells(self) -> int:
@@ -591,7 +612,7 @@ class _Prepared:
             status, expansions, touched, n_touched = _kernels.jump_point_search(
                 passable=self.passable, width_p=width_p, start=s_flat, goal=t_flat,
                 h_kind=self.h_code, max_expansions=budget, g=ws.g, parent=ws.parent,
-                pos=ws.pos, counter=counter,
+                pos=ws.pos, counter=counter, table=self.jump_table,
             )  # fmt: skip
             cost = float(ws.g[t_flat]) if status == _kernels.STATUS_FOUND else math.inf
             # Only the jump points touched need resetting: a 2048² fill costs ~1 ms.
