@@ -9,17 +9,27 @@ data is absent) up to ``--rows`` evenly spaced scenario rows are planned by:
 
 - **auto**: ``GridPlanner(grid, "astar")``, the default: jump point search unless
   the blocked cells lie scattered as random clutter, then the cell-by-cell kernel;
-- **jps**: the same with ``jump_points="on"``;
+  from its second query with the precomputed jump distances (JPS+: their build
+  time and memory are reported per map);
+- **jps**: ``jump_points="on", jump_table=False``: jump point search scanning the
+  grid, as a one-shot call runs it;
 - **cells**: ``jump_points="off"``, every cell expanded (A* before issue 12);
 
 all without the cost-to-go cache (``cache_goal=False``), which would otherwise
 answer the repeated rounds of a query by walking its field;
 - **pyastar2d** (its own model: every step costs 1 whether straight or diagonal,
-  and corners may be cut; reported as such, its lengths are not compared).
+  and corners may be cut; reported as such, its lengths are not compared);
+- **tcod** (``CustomGraph`` A*, clearnav's model in integer costs 100000/141421,
+  no corner cutting; the graph is built once per map, outside the timer) and
+  **scipy** ``csgraph.dijkstra`` (clearnav's model on a CSR graph built once per
+  map; Dijkstra with no goal test, ``limit`` set just above the row's cost, so
+  it is given the answer's size), as ``bench_astar_peers`` sets them up.
 
-Each query runs every contender once per round, ``--repeats`` rounds, in turn
-(so a noisy neighbour slows all alike); a query's time is its median, wall clock
-around the call (validation and result included, as a user sees it). Reported:
+Each contender plans all the rows in one loop per round (as a program serving
+queries would, its own data warm in the caches), ``--repeats`` rounds with the
+contenders in rotating order (so a noisy neighbour slows all alike); a query's
+time is its median over the rounds, wall clock around the call (validation and
+result included, as a user sees it). Reported:
 the median per-query time per map and the ratios, and a check that jps and cells
 return the same cost and that both equal the row's optimal length. Then the
 2048² random map of ``bench_astar_peers``: jps against cells on its far query.
@@ -36,8 +46,11 @@ from typing import Any
 
 import numpy as np
 import pyastar2d
+import tcod.path
+from scipy.sparse.csgraph import dijkstra
 
 from _common import Check, far_apart_query, print_report, random_grid
+from bench_astar_peers import csr_grid_graph, tcod_graph
 from clearnav.maps import find_map_for_scen, read_movingai_map, read_scen
 from clearnav.planning import GridPlanner, warm_up
 
@@ -67,34 +80,53 @@ def _suite(scen: Path, cfg: JpsConfig) -> dict[str, Any]:
     step = max(1, len(rows) // cfg.rows)
     rows = rows[::step][: cfg.rows]
     planners = {"auto": GridPlanner(grid, "astar", cache_goal=False),
-                "jps": GridPlanner(grid, "astar", jump_points="on", cache_goal=False),
+                "jps": GridPlanner(grid, "astar", jump_points="on", cache_goal=False,
+                                   jump_table=False),
                 "cells": GridPlanner(grid, "astar", jump_points="off", cache_goal=False)}  # fmt: skip
-    weights = np.where(grid.blocked("obstacle"), np.inf, 1.0).astype(np.float32)
-    per: dict[str, list[float]] = {"auto": [], "jps": [], "cells": [], "pyastar2d": []}
+    blocked = grid.blocked("obstacle")
+    weights = np.where(blocked, np.inf, 1.0).astype(np.float32)
+    t0 = time.perf_counter()
+    graph = tcod_graph(~blocked, 100_000, 141_421)
+    csr = csr_grid_graph(~blocked)
+    peers_build_ms = (time.perf_counter() - t0) * 1e3
+    width = grid.width
+    per: dict[str, list[float]] = {"auto": [], "jps": [], "cells": [], "pyastar2d": [],
+                                   "tcod": [], "scipy": []}  # fmt: skip
     expansions = {"jps": 0, "cells": 0}
     cost_err = 0.0
     optimal_err = 0.0
-    for row in rows:
-        times: dict[str, list[float]] = {k: [] for k in per}
-        results: dict[str, Any] = {}
-        for k in range(cfg.repeats):
-            # Each round starts with another contender: the first call of a round
-            # meets colder caches, and that must not always be the same one.
-            names = list(per)
-            for name in names[k % len(names) :] + names[: k % len(names)]:
+
+    def query(name: str, row: Any) -> Any:
+        if name == "pyastar2d":  # (row, column) order; its own cost model
+            return pyastar2d.astar_path(weights, (row.start[1], row.start[0]),
+                                        (row.goal[1], row.goal[0]), allow_diagonal=True)  # fmt: skip
+        if name == "tcod":
+            pf = tcod.path.Pathfinder(graph)
+            pf.add_root((row.start[1], row.start[0]))
+            return pf.path_to((row.goal[1], row.goal[0]))
+        if name == "scipy":
+            return dijkstra(csr, directed=True, indices=row.start[1] * width + row.start[0],
+                            limit=row.optimal_length + row.tolerance() + 1e-6)  # fmt: skip
+        return planners[name].plan(row.start, row.goal)
+
+    # Each contender plans every row in one loop, as a program serving queries
+    # would (its own data warm in the caches); the rounds rotate which contender
+    # goes first, and a row's time is its median over the rounds.
+    times: dict[str, list[list[float]]] = {k: [[] for _ in rows] for k in per}
+    results: dict[str, list[Any]] = {}
+    names = list(per)
+    for k in range(cfg.repeats):
+        for name in names[k % len(names) :] + names[: k % len(names)]:
+            got = []
+            for i, row in enumerate(rows):
                 t0 = time.perf_counter()
-                if name == "pyastar2d":
-                    # (row, column) order; its own cost model.
-                    results[name] = pyastar2d.astar_path(
-                        weights, (row.start[1], row.start[0]), (row.goal[1], row.goal[0]),
-                        allow_diagonal=True,
-                    )  # fmt: skip
-                else:
-                    results[name] = planners[name].plan(row.start, row.goal)
-                times[name].append(time.perf_counter() - t0)
-        for name in per:
-            per[name].append(statistics.median(times[name]))
-        a, b, c = results["jps"], results["cells"], results["auto"]
+                got.append(query(name, row))
+                times[name][i].append(time.perf_counter() - t0)
+            results[name] = got
+    for name in per:
+        per[name] = [statistics.median(t) for t in times[name]]
+    for i, row in enumerate(rows):
+        a, b, c = results["jps"][i], results["cells"][i], results["auto"][i]
         expansions["jps"] += a.expansions
         expansions["cells"] += b.expansions
         cost_err = max(cost_err, abs(a.cost - b.cost), abs(c.cost - b.cost))
@@ -106,6 +138,15 @@ def _suite(scen: Path, cfg: JpsConfig) -> dict[str, Any]:
         "kernel": planners["auto"]._prepared.kernel,
         "auto_ms": _median_ms(per["auto"]), "jps_ms": _median_ms(per["jps"]),
         "cells_ms": _median_ms(per["cells"]), "pyastar2d_ms": _median_ms(per["pyastar2d"]),
+        "tcod_ms": _median_ms(per["tcod"]), "scipy_ms": _median_ms(per["scipy"]),
+        "speedup_vs_tcod": statistics.median(per["tcod"]) / statistics.median(per["auto"]),
+        "speedup_vs_scipy": statistics.median(per["scipy"]) / statistics.median(per["auto"]),
+        "speedup_vs_scanning_jps": statistics.median(per["jps"])
+        / statistics.median(per["auto"]),
+        "jump_table_ms": planners["auto"].jump_table_s * 1e3,
+        "jump_table_bytes_per_cell": (planners["auto"]._prepared.jump_table.nbytes
+                                      / max(1, planners["auto"]._prepared.passable.shape[0])),
+        "peers_graph_build_ms": peers_build_ms,
         "speedup_vs_cells": statistics.median(per["cells"]) / statistics.median(per["auto"]),
         "speedup_vs_pyastar2d": statistics.median(per["pyastar2d"])
         / statistics.median(per["auto"]),
@@ -121,7 +162,8 @@ def _random(cfg: JpsConfig) -> dict[str, Any]:
     blocked = random_grid(cfg.random_size_cells, 0.2, 2024)
     q = far_apart_query(blocked)
     planners = {"auto": GridPlanner(blocked, "astar", cache_goal=False),
-                "jps": GridPlanner(blocked, "astar", jump_points="on", cache_goal=False),
+                "jps": GridPlanner(blocked, "astar", jump_points="on", cache_goal=False,
+                                   jump_table=False),
                 "cells": GridPlanner(blocked, "astar", jump_points="off", cache_goal=False)}  # fmt: skip
     times: dict[str, list[float]] = {k: [] for k in planners}
     out: dict[str, Any] = {}
@@ -162,6 +204,11 @@ def run(config: JpsConfig | None = None) -> dict[str, Any]:
                   unit="x", op=">=", threshold=cfg.min_speedup_vs_cells),
             Check(target="median over suites: A* (auto) speed-up over pyastar2d (its own model)",
                   value=vs_py, unit="x", op=">=", threshold=cfg.min_speedup_vs_pyastar2d),
+            Check(target="slowest suite: A* (auto) speed-up over tcod (same model)", unit="x",
+                  op=">=", threshold=1.0, value=min(s["speedup_vs_tcod"] for s in suites)),
+            Check(target="slowest suite: A* (auto) speed-up over scipy csgraph (same model)",
+                  unit="x", op=">=", threshold=1.0,
+                  value=min(s["speedup_vs_scipy"] for s in suites)),
             Check(target="largest |jps cost - cells cost|",
                   value=max(s["max_cost_difference"] for s in suites), unit="cells", op="<=",
                   threshold=1e-9),

@@ -753,6 +753,12 @@ def _sign(v: int) -> int:
     return int(v > 0) - int(v < 0)
 
 
+@njit(cache=True, inline="always")
+def _reset(pos: np.ndarray, touched: np.ndarray, n_touched: int) -> None:
+    for i in range(n_touched):
+        pos[touched[i]] = UNSEEN
+
+
 @njit(cache=True, nogil=True)
 def jump_point_search(
     passable: np.ndarray,
@@ -766,7 +772,7 @@ def jump_point_search(
     pos: np.ndarray,
     counter: np.ndarray,
     table: np.ndarray,
-) -> tuple[int, int, np.ndarray, int]:
+) -> tuple[int, int]:
     """A* (Dijkstra with ``h_kind = 0``) over jump points, uniform costs, no corner cutting.
 
     ``table`` (N, 8), when it has rows, is the map's :func:`jump_table`: every jump
@@ -780,9 +786,8 @@ def jump_point_search(
     with UNSEEN; ``g``, ``parent`` and ``counter`` as for :func:`best_first_search`,
     except that the count is published and the stop flag read also after every
     ``_SCAN_EVERY`` cells scanned by the jumps (one expansion can scan a whole row).
-    Returns (status, expansions, touched, n_touched): the first ``n_touched``
-    entries of ``touched`` are every node whose ``pos`` the search changed, so the
-    caller can reset those alone instead of the whole grid for the next query.
+    Returns (status, expansions), with every ``pos`` entry the search changed set
+    back to UNSEEN (those alone, not the whole grid), ready for the next query.
     """
     heap_node = np.empty(1024, np.int32)
     heap_f = np.empty(1024, np.float64)
@@ -810,15 +815,18 @@ def jump_point_search(
         pos[node] = CLOSED
         if node == goal:
             _link_cells(parent, goal, width_p)
-            return STATUS_FOUND, expansions, touched, n_touched
+            _reset(pos, touched, n_touched)
+            return STATUS_FOUND, expansions
         if expansions >= max_expansions:
-            return STATUS_EXPANSION_LIMIT, expansions, touched, n_touched
+            _reset(pos, touched, n_touched)
+            return STATUS_EXPANSION_LIMIT, expansions
         expansions += 1
         if (expansions & _PROGRESS_MASK) == 0 or scan[0] >= next_check:
             next_check = scan[0] + _SCAN_EVERY
             counter[0] = expansions
             if counter[1] != 0:
-                return STATUS_CANCELLED, expansions, touched, n_touched
+                _reset(pos, touched, n_touched)
+                return STATUS_CANCELLED, expansions
         x = node % width_p
         y = node // width_p
         # The directions to jump in: all eight from the start, else the pruned set.
@@ -889,7 +897,8 @@ def jump_point_search(
                 parent[jp] = node
                 h = heap_h[q]
                 _heap_decrease_key(heap_node, heap_f, heap_h, pos, jp, tg + h, h)
-    return STATUS_NO_PATH, expansions, touched, n_touched
+    _reset(pos, touched, n_touched)
+    return STATUS_NO_PATH, expansions
 
 
 # -- JPS+: jump distances precomputed (Rabin & Silva, "JPS+: An Extreme A* Speed

@@ -609,14 +609,13 @@ class _Prepared:
         if self.kernel == "jps":
             if not ws.pos_clean:
                 ws.pos.fill(_kernels.UNSEEN)
-            status, expansions, touched, n_touched = _kernels.jump_point_search(
-                passable=self.passable, width_p=width_p, start=s_flat, goal=t_flat,
-                h_kind=self.h_code, max_expansions=budget, g=ws.g, parent=ws.parent,
-                pos=ws.pos, counter=counter, table=self.jump_table,
+            # Positional: numba resolves keyword arguments in Python, per call.
+            status, expansions = _kernels.jump_point_search(
+                self.passable, width_p, s_flat, t_flat, self.h_code, budget, ws.g, ws.parent,
+                ws.pos, counter, self.jump_table,
             )  # fmt: skip
             cost = float(ws.g[t_flat]) if status == _kernels.STATUS_FOUND else math.inf
-            # Only the jump points touched need resetting: a 2048² fill costs ~1 ms.
-            ws.pos[touched[:n_touched]] = _kernels.UNSEEN
+            # It resets only the jump points it touched: a 2048² fill costs ~1 ms.
             ws.pos_clean = True
             return status, expansions, cost
         ws.pos_clean = False
