@@ -63,9 +63,6 @@ def _kernel_call(kernels: Any, planner: GridPlanner, s: int, t: int, counter: bo
     extra = {"counter": np.zeros(2, np.int64)} if counter else {}
     if p.kernel == "monotone":
         closed = np.empty(n, np.uint8)
-        # Today's kernel also takes the step multipliers and the heuristic's scale.
-        if counter:
-            extra = {**extra, "step_mult": p.step_mult, "h_scale": p.h_scale}
 
         def run() -> object:
             g.fill(np.inf)

@@ -46,8 +46,8 @@ def _grid(side: int = SIDE) -> OccupancyGrid:
 def test_the_plan_estimate_counts_the_maps_and_the_search() -> None:
     e = plan_estimate((SIDE, SIDE))
     # Two float64 clearance maps and a mask kept (17), then the search: mask (2),
-    # multiplier (8), g + parent + closed mark (13, the radix-heap kernel), open list (2).
-    assert e.peak_bytes == 42 * SIDE * SIDE
+    # multiplier (8), g + parent + heap position (16), open list (2).
+    assert e.peak_bytes == 45 * SIDE * SIDE
     assert e.what == f"a {SIDE}x{SIDE} plan (clearance-astar)"
     # A* runs jump point search: g + parent + heap position (16), as the heap kernel.
     assert plan_estimate((SIDE, SIDE), "astar").bytes_per_cell == 17 + 2 + 16 + 2

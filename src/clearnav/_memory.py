@@ -93,7 +93,7 @@ Kernel = Literal["monotone", "best_first", "bfs", "jps"]
 # Which kernel each planner runs with its defaults (see planning.search.prepare),
 # and whether it has a per-cell penalty array.
 _PLANNERS: dict[str, tuple[Kernel, bool]] = {
-    "clearance-astar": ("monotone", True),
+    "clearance-astar": ("best_first", True),
     "astar": ("jps", False),
     "dijkstra": ("jps", False),
     "gbfs": ("best_first", False),
@@ -175,7 +175,7 @@ def plan_estimate(
 
     >>> e = plan_estimate((20000, 20000))
     >>> e.what, round(e.bytes_per_cell)
-    ('a 20000x20000 plan (clearance-astar)', 42)
+    ('a 20000x20000 plan (clearance-astar)', 45)
     """
     if planner not in _PLANNERS:
         raise ParameterError(f"planner must be one of {', '.join(_PLANNERS)}; got {planner!r}")

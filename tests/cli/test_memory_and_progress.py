@@ -47,7 +47,7 @@ def test_a_plan_too_big_for_the_machine_exits_2_naming_size_estimate_and_flags(
     assert _plan(big_map) == 2
     err = capsys.readouterr().err
     assert (
-        f"a {SIDE}x{SIDE} plan (clearance-astar) needs about 378 MB (42 B/cell) but only "
+        f"a {SIDE}x{SIDE} plan (clearance-astar) needs about 405 MB (45 B/cell) but only "
         "50 MB is available (MemAvailable in /proc/meminfo)"
     ) in err
     assert "--max-memory GB to allow more, or --no-memory-check" in err

@@ -34,7 +34,7 @@ KERNELS = {
     "dijkstra": "jps",
     "astar/cells": "monotone",
     "dijkstra/cells": "monotone",
-    "clearance-astar": "monotone",
+    "clearance-astar": "best_first",
     "gbfs": "best_first",
 }
 

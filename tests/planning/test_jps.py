@@ -71,7 +71,7 @@ def test_jps_is_chosen_where_it_applies_and_can_be_turned_off() -> None:
     assert kernel(planner="astar", jump_points="off") == "monotone"
     assert kernel(planner="astar", connectivity=4) == "monotone"
     assert kernel(planner="astar", corner_cutting=True) == "monotone"
-    assert kernel(planner="clearance-astar", weight=8.0) == "monotone"
+    assert kernel(planner="clearance-astar", weight=8.0) == "best_first"
     # auto leaves random clutter (free runs of ~5 cells) to the cell-by-cell kernel.
     clutter = np.random.default_rng(3).random((200, 200)) < 0.2
     assert GridPlanner(clutter, "astar")._prepared.kernel == "monotone"

@@ -387,15 +387,8 @@ def monotone_search(
     parent: np.ndarray,
     closed: np.ndarray,
     counter: np.ndarray,
-    step_mult: np.ndarray,
-    h_scale: float,
 ) -> tuple[int, int]:
     """A* (or Dijkstra, ``h_kind = 0``) with a consistent heuristic, on a radix heap.
-
-    Entering ``nb`` costs ``step_len[k] * step_mult[nb]`` (``step_mult`` of length
-    0 means 1 everywhere), and the heuristic is ``h_scale`` times ``h_kind``'s:
-    consistent as long as no step costs less than ``h_scale`` times its length,
-    which is how :func:`clearnav.planning.search.prepare` picks ``h_scale``.
 
     With a consistent heuristic the popped priorities never decrease, which is
     what a radix heap (Ahuja, Mehlhorn, Orlin, Tarjan 1990) needs. Keys are the
@@ -426,11 +419,9 @@ def monotone_search(
     goal_y = goal // width_p
     n_off = offsets.shape[0]
 
-    use_mult = step_mult.shape[0] > 0
-
     g[start] = 0.0
     parent[start] = -1
-    key_f[0] = h_scale * _heuristic(h_kind, start % width_p - goal_x, start // width_p - goal_y)
+    key_f[0] = _heuristic(h_kind, start % width_p - goal_x, start // width_p - goal_y)
     last = key_u[0]
     item_key[0] = last
     item_node[0] = start
@@ -489,12 +480,12 @@ def monotone_search(
             ca = corner_a[k]
             if ca != 0 and (passable[node + ca] == 0 or passable[node + corner_b[k]] == 0):
                 continue
-            tg = g_node + (step_len[k] * step_mult[nb] if use_mult else step_len[k])
+            tg = g_node + step_len[k]
             if tg >= g[nb]:
                 continue
             g[nb] = tg
             parent[nb] = node
-            key_f[0] = tg + h_scale * _heuristic(h_kind, rel_x + move_dx[k], rel_y + move_dy[k])
+            key_f[0] = tg + _heuristic(h_kind, rel_x + move_dx[k], rel_y + move_dy[k])
             key = key_u[0]
             if key < last:
                 key = last

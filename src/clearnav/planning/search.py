@@ -403,15 +403,8 @@ class _Prepared:
         return int(np.count_nonzero(self.passable))
 
     def landmarks_apply(self) -> bool:
-        """Whether landmarks can sharpen this configuration's heuristic.
-
-        They apply to an optimal search on penalised costs (whose heuristic the
-        penalty weakens) or already on the best-first kernel; uniform-cost A* keeps
-        its faster kernels.
-        """
-        penalised = self.kernel == "monotone" and self.step_mult.shape[0] > 0
-        return ((self.kernel == "best_first" or penalised) and self.optimal
-                and self.g_weight == 1.0)  # fmt: skip
+        """Whether landmarks can sharpen this configuration's heuristic (optimal best-first)."""
+        return self.kernel == "best_first" and self.optimal and self.g_weight == 1.0
 
     def with_landmarks(self, count: int) -> tuple[_Prepared, float]:
         """A copy with ``count`` landmarks placed farthest-first, and the seconds it took.
@@ -430,8 +423,6 @@ class _Prepared:
         labels, regions = label_components(interior(self.passable, shape).view(np.bool_))
         if regions == 0 or count == 0:
             return replace(self, lm_to=np.empty((0, n)), lm_from=np.empty((0, n))), 0.0
-        # Only the best-first kernel takes the landmark bound.
-        self = replace(self, kernel="best_first")
         lm_to = np.full((count, n), math.inf)
         lm_from = np.full((count, n), math.inf)
         counter = np.zeros(2, dtype=np.int64)
@@ -602,8 +593,7 @@ class _Prepared:
                 offsets=nb.offsets, move_dx=nb.move_dx, move_dy=nb.move_dy,
                 step_len=nb.step_len, corner_a=nb.corner_a, corner_b=nb.corner_b,
                 h_kind=self.h_code, max_expansions=budget, g=ws.g, parent=ws.parent,
-                closed=ws.closed, counter=counter, step_mult=self.step_mult,
-                h_scale=self.h_scale,
+                closed=ws.closed, counter=counter,
             )  # fmt: skip
             return status, expansions, float(ws.g[t_flat])
         if self.kernel == "jps":
@@ -765,20 +755,20 @@ def prepare(
     if penalty is not None and penalty.penalty == "inflation":
         lam = penalty.cost_travel_multiplier
     penalised = lam > 0 and world.penalty_clearance is not None and penalty is not None
-    prio_mode = penalty is not None and penalty.penalty == "priority"
     kernel: Kernel
     if bfs:
         kernel = "bfs"
-    elif g_weight == 1.0 and admissible and not (penalised and prio_mode):
-        # A consistent heuristic (every admissible one here is, and the penalised
-        # costs scale it by the smallest step multiplier, which keeps it so):
-        # priorities never decrease, and the radix-heap kernel is faster.
+    elif g_weight == 1.0 and admissible and not penalised:
+        # Uniform step costs with a consistent heuristic (every admissible one here
+        # is): priorities never decrease, and the radix-heap kernel is faster. The
+        # penalised costs stay on the binary heap: their keys are all distinct, so
+        # radix-heap entries are redistributed many times, 1.30-1.41x slower on
+        # Open World and the shared ROS maps (5-8 % faster on 2048² random only).
         kernel = "monotone"
     else:
         kernel = "best_first"
     cut = corner_cutting and not world.guard_corners
-    applies = (kernel == "monotone" and not penalised and jump_points != "off" and conn == 8
-               and not cut)  # fmt: skip
+    applies = kernel == "monotone" and jump_points != "off" and conn == 8 and not cut
     width_p = world.grid.width + 2
     if applies and (
         jump_points == "on" or mean_blocked_run(world.passable, width_p) >= JPS_MIN_BLOCKED_RUN
