@@ -5,7 +5,9 @@ Run::
     .venv/bin/python benchmarks/bench_landmarks.py
 
 Clearance A* (path penalty, λ = 8) with 8 landmarks against itself without and
-against A* (jump point search where it pays, the default), per query, on: the
+against A* (jump point search where it pays, the default, with its jump table from
+the second query: JPS+), and against cell-by-cell A* (``jump_points="off"``, the
+A* the issue's targets were set against), per query, on: the
 2048² random map of ``bench_astar_peers`` (its far query), Open World (the
 paper's query, point robot) and the shared ROS maps (40 seeded pairs, 0.2 m robot;
 skipped with a message when the data is absent). Precompute time and memory (16
@@ -32,6 +34,7 @@ LANDMARKS = 8
 
 def _compare(world: Any, queries: list[tuple[Any, Any]], rounds: int, **clr: Any) -> dict[str, Any]:
     planners = {"astar": GridPlanner(world, "astar", cache_goal=False),
+                "astar_cells": GridPlanner(world, "astar", cache_goal=False, jump_points="off"),
                 "clr": GridPlanner(world, "clearance-astar", cache_goal=False, **clr)}  # fmt: skip
     t0 = time.perf_counter()
     planners["clr_lm"] = GridPlanner(world, "clearance-astar", cache_goal=False,
@@ -45,7 +48,7 @@ def _compare(world: Any, queries: list[tuple[Any, Any]], rounds: int, **clr: Any
         results: dict[str, Any] = {}
         for k in range(rounds):
             names = list(planners)
-            for name in names[k % 3 :] + names[: k % 3]:
+            for name in names[k % len(names) :] + names[: k % len(names)]:
                 t = time.perf_counter()
                 results[name] = planners[name].plan(s, g)
                 times[name].append(time.perf_counter() - t)
@@ -57,8 +60,10 @@ def _compare(world: Any, queries: list[tuple[Any, Any]], rounds: int, **clr: Any
     med = {k: statistics.median(v) * 1e3 for k, v in per.items()}
     return {
         "astar_ms": med["astar"], "clr_ms": med["clr"], "clr_landmarks_ms": med["clr_lm"],
+        "astar_cells_ms": med["astar_cells"],
         "clr_over_astar": med["clr"] / med["astar"],
         "clr_landmarks_over_astar": med["clr_lm"] / med["astar"],
+        "clr_landmarks_over_astar_cells": med["clr_lm"] / med["astar_cells"],
         "mean_expansions": {k: v / len(queries) for k, v in expansions.items()},
         "precompute_s": prep_s, "landmark_bytes_per_cell": 16 * LANDMARKS,
         "max_rel_cost_difference": worst, "queries": len(queries),
@@ -91,6 +96,9 @@ def run() -> dict[str, Any]:
         if isinstance(r, dict) and name not in ("random-2048", "open-world"):
             checks.append(Check(target=f"{name}: prepared Clearance A* (8 landmarks) / A* time",
                                 unit="x", op="<=", value=r["clr_landmarks_over_astar"],
+                                threshold=1.2))  # fmt: skip
+            checks.append(Check(target=f"{name}: the same / cell-by-cell A* time", unit="x",
+                                op="<=", value=r["clr_landmarks_over_astar_cells"],
                                 threshold=1.2))  # fmt: skip
     checks.append(Check(target="Open World: prepared Clearance A* (path, λ=8) query", unit="ms",
                         op="<=", value=out["open-world"]["clr_landmarks_ms"], threshold=0.5))  # fmt: skip

@@ -398,6 +398,11 @@ class _Prepared:
         return replace(self, jump_table=table), time.perf_counter() - t0
 
     @cached_property
+    def size(self) -> tuple[int, int]:
+        """(width, height) of the map, cells."""
+        return self.world.grid.width, self.world.grid.height
+
+    @cached_property
     def passable_cells(self) -> int:
         """How many cells the search may enter."""
         return int(np.count_nonzero(self.passable))
@@ -479,12 +484,15 @@ class _Prepared:
         budget = check_budget(max_expansions)
         s = as_cell("start", start)
         t = as_cell("goal", goal)
-        for name, cell in (("start", s), ("goal", t)):
-            check_endpoint(name, cell, w.grid, w.blocked, w.floor_distance, w.min_clearance,
-                           w.floor_label)  # fmt: skip
-        started = time.perf_counter()
-        width_p = w.grid.width + 2
+        width, height = self.size
+        width_p = width + 2
         s_flat, t_flat = flat(s, width_p), flat(t, width_p)
+        for name, cell, cell_flat in (("start", s, s_flat), ("goal", t, t_flat)):
+            # A passable cell inside the map is a good endpoint; any other gets its error.
+            if not (0 <= cell[0] < width and 0 <= cell[1] < height and self.passable[cell_flat]):
+                check_endpoint(name, cell, w.grid, w.blocked, w.floor_distance,
+                               w.min_clearance, w.floor_label)  # fmt: skip
+        started = time.perf_counter()
         ws = workspace if workspace is not None else _Workspace(self.passable.shape[0])
         # [0]: expansions so far, written by the kernel; [1]: 1 asks it to stop.
         counter = np.zeros(2, dtype=np.int64)
