@@ -265,9 +265,10 @@ class GoalField:
 
 FieldFate = Literal["none", "kept", "repaired", "recomputed", "dropped"]
 # A repair that would clear more than this share of the passable cells recomputes
-# the field instead: a repaired cell costs about 5x a cell of a fresh backward
-# Dijkstra (benchmarks/bench_replan.py: 1.7 against 0.33 µs on 2048²).
-REPAIR_MAX_CLEARED = 0.2
+# the field instead: a cleared cell costs 5x (A*) to 10x (Clearance A*) a cell of
+# a fresh backward Dijkstra (benchmarks/bench_replan.py, 2048²: 1.7 and 4 µs
+# against 0.33-0.37 µs), so the break-even lies near a tenth of the map.
+REPAIR_MAX_CLEARED = 0.1
 
 
 @dataclass(frozen=True)
