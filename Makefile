@@ -20,7 +20,7 @@ ROS_TEST_TIMEOUT_S ?= 300
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/pip install --quiet --upgrade pip
-	$(BIN)/pip install --quiet -e '.[viz,ros,video,web,test,bench]'
+	$(BIN)/pip install --quiet -e '.[viz,ros,video,web,batch,test,bench]'
 	rm -f $(VENV)/.installed-*
 	touch $(STAMP)
 

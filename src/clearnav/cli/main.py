@@ -9,7 +9,7 @@ import sys
 from collections.abc import Sequence
 
 from clearnav import __version__
-from clearnav.cli import bench, demo, plan, ros, scenarios, serve, simulate
+from clearnav.cli import batch, bench, demo, plan, ros, scenarios, serve, simulate
 from clearnav.cli._common import UsageError, fail
 from clearnav.errors import ClearnavError
 
@@ -25,6 +25,7 @@ def build_parser() -> argparse.ArgumentParser:
     demo.register(sub)
     simulate.register(sub)
     bench.register(sub)
+    batch.register(sub)
     scenarios.register(sub)
     ros.register(sub)
     serve.register(sub)

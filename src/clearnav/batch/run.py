@@ -1,0 +1,248 @@
+"""Run a batch spec on a Dask cluster: submit the tasks, follow them, summarise the rows.
+
+Without a scheduler address a :class:`distributed.LocalCluster` of worker
+processes is started on this machine; its scheduler, workers and dashboard
+listen on 127.0.0.1 only. With one, the run connects to that scheduler (started
+with ``dask scheduler`` and ``dask worker ADDRESS``, or a Kubernetes deployment)
+and every worker must see the output folder and the maps at the same paths.
+
+The output folder holds ``parts/map=ID/config=ID/part-NNNNN.parquet`` (one per
+task, written by the workers) and ``manifest.json`` (the spec's digest, the
+tasks and which are done), rewritten atomically by the client as tasks finish.
+``resume`` skips the tasks whose partition exists, so a run killed at any point
+finishes with every row exactly once.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import statistics
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from clearnav.batch.spec import BatchSpec, Task
+from clearnav.batch.worker import TaskDone, run_task
+from clearnav.errors import ParameterError
+
+__all__ = ["BatchReport", "GroupSummary", "read_rows", "run_batch"]
+
+MANIFEST = "manifest.json"
+# A task whose worker died is run again by the scheduler up to this many times.
+RETRIES = 3
+
+
+@dataclass(frozen=True)
+class GroupSummary:
+    """The rows of one map and configuration, summarised."""
+
+    map: str
+    config_id: str
+    queries: int
+    solved_pct: float
+    errors: int
+    mean_length_m: float
+    mean_min_clearance_m: float
+    mean_clearance_m: float
+    median_time_ms: float
+
+    def as_dict(self) -> dict[str, object]:
+        return dict(self.__dict__)
+
+
+@dataclass(frozen=True)
+class BatchReport:
+    """A finished (or resumed) run."""
+
+    out: Path
+    tasks: int
+    tasks_run: int
+    tasks_skipped: int
+    rows: int
+    wall_s: float
+    queries_per_s: float
+    workers: int
+    scheduler: str
+    dashboard: str
+    summary: tuple[GroupSummary, ...]
+
+    def as_dict(self) -> dict[str, object]:
+        d = {k: v for k, v in self.__dict__.items() if k != "summary"}
+        d["out"] = str(self.out)
+        d["summary"] = [s.as_dict() for s in self.summary]
+        return d
+
+
+def _write_json(path: Path, obj: Any) -> None:
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_text(json.dumps(obj, indent=1), encoding="utf-8")
+    os.replace(tmp, path)
+
+
+def _prepare_out(spec: BatchSpec, out: Path, resume: bool) -> dict[str, Any]:
+    """Check the output folder against the spec; remove half files; the manifest to keep."""
+    path = out / MANIFEST
+    if path.exists():
+        try:
+            manifest = json.loads(path.read_text(encoding="utf-8"))
+        except (OSError, ValueError) as exc:
+            raise ParameterError(f"--out {str(out)!r}: unreadable {MANIFEST}: {exc}") from None
+        if not resume:
+            raise ParameterError(f"--out {str(out)!r} already holds a batch run; pass --resume "
+                                 "to finish it, or choose another folder")  # fmt: skip
+        if manifest.get("digest") != spec.digest:
+            raise ParameterError(f"--out {str(out)!r} holds the results of another spec (digest "
+                                 f"{manifest.get('digest')}, this one {spec.digest}); choose "
+                                 "another folder")  # fmt: skip
+    out.mkdir(parents=True, exist_ok=True)
+    for stray in (out / "parts").rglob(".*.tmp") if (out / "parts").exists() else ():
+        stray.unlink(missing_ok=True)  # a partition a killed worker did not finish
+    manifest = {"digest": spec.digest, "tasks": len(spec.tasks()), "done": []}
+    _write_json(path, manifest)
+    return manifest
+
+
+def _connect(scheduler: str | None, workers: int) -> tuple[Any, Any]:
+    from distributed import Client, LocalCluster
+
+    if scheduler is not None:
+        return None, Client(scheduler, timeout="30s")
+    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                           host="127.0.0.1", dashboard_address="127.0.0.1:0",
+                           silence_logs=40)  # fmt: skip
+    return cluster, Client(cluster)
+
+
+def run_batch(
+    spec: BatchSpec,
+    out: str | os.PathLike[str],
+    *,
+    scheduler: str | None = None,
+    workers: int = 2,
+    resume: bool = False,
+    progress: Callable[[int, int], None] | None = None,
+    on_start: Callable[[Any], None] | None = None,
+    timeout_s: float | None = None,
+) -> BatchReport:
+    """Plan every task of ``spec`` on a cluster, write the rows under ``out``, summarise them.
+
+    Parameters
+    ----------
+    spec : BatchSpec
+        From :func:`~clearnav.batch.spec.load_spec`.
+    out : path-like
+        The output folder (created).
+    scheduler : str, optional
+        A Dask scheduler's address (``tcp://host:8786``); None starts a local
+        cluster of ``workers`` processes on 127.0.0.1.
+    workers : int, default 2
+        Worker processes of the local cluster (one thread each).
+    resume : bool
+        Finish the run already in ``out`` (same spec): tasks whose partition
+        exists are skipped.
+    progress : callable, optional
+        ``progress(rows_done, rows_total)`` as tasks finish.
+    on_start : callable, optional
+        Called with the Dask client once connected (the CLI prints the dashboard
+        link; tests find the worker processes).
+    timeout_s : float, optional
+        Give up (``TimeoutError``, the cluster shut down, finished partitions
+        kept for ``resume``) when the tasks are not all done this long after
+        they were submitted.
+
+    Raises
+    ------
+    ParameterError
+        ``out`` holds another run (without ``resume``) or another spec's results,
+        or ``workers`` is not a positive integer.
+    """
+    from distributed import as_completed
+
+    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+        raise ParameterError(f"workers must be an integer >= 1, got {workers!r}")
+    out_dir = Path(out)
+    started = time.perf_counter()
+    manifest = _prepare_out(spec, out_dir, resume)
+    tasks = spec.tasks()
+    todo = [t for t in tasks if not (out_dir / "parts" / t.key).exists()]
+    todo_keys = {t.key for t in todo}
+    skipped = len(tasks) - len(todo)
+    total_rows = sum(t.size for t in tasks)
+    done_rows = sum(t.size for t in tasks if t.key not in todo_keys)
+    manifest["done"] = sorted(t.key for t in tasks if t.key not in todo_keys)
+    _write_json(out_dir / MANIFEST, manifest)
+    if progress is not None:
+        progress(done_rows, total_rows)
+    cluster, client = _connect(scheduler, workers)
+    try:
+        if on_start is not None:
+            on_start(client)
+        n_workers = len(client.scheduler_info().get("workers", {}))
+        by_key: dict[str, Task] = {t.key: t for t in todo}
+        futures = [client.submit(run_task, t, str(out_dir.resolve()), key=f"batch-{t.key}",
+                                 pure=False, retries=RETRIES) for t in todo]  # fmt: skip
+        for future in as_completed(futures, timeout=timeout_s):
+            result: TaskDone = future.result()
+            done_rows += by_key[result.key].size
+            manifest["done"].append(result.key)
+            _write_json(out_dir / MANIFEST, manifest)
+            if progress is not None:
+                progress(done_rows, total_rows)
+        dashboard = getattr(client, "dashboard_link", "") or ""
+        address = client.scheduler.address if client.scheduler is not None else str(scheduler)
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+    wall = time.perf_counter() - started
+    rows = read_rows(out_dir)
+    ran = sum(t.size for t in todo)
+    return BatchReport(
+        out=out_dir, tasks=len(tasks), tasks_run=len(todo), tasks_skipped=skipped,
+        rows=rows.num_rows, wall_s=wall, queries_per_s=ran / wall if wall > 0 else math.nan,
+        workers=n_workers, scheduler=address, dashboard=dashboard, summary=summarise(rows),
+    )  # fmt: skip
+
+
+def read_rows(out: str | os.PathLike[str]) -> Any:
+    """Every row of a run's partitions, as one pyarrow Table (partition columns dropped)."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    files = sorted((Path(out) / "parts").rglob("part-*.parquet"))
+    if not files:
+        return pa.table({})
+    return pa.concat_tables([pq.read_table(f) for f in files])
+
+
+def summarise(rows: Any) -> tuple[GroupSummary, ...]:
+    """Per map and configuration: solved %, errors, mean length and clearances, median time."""
+    if rows.num_rows == 0:
+        return ()
+    cols = {c: rows.column(c).to_pylist() for c in
+            ("map", "config_id", "status", "length_m", "min_clearance_m", "mean_clearance_m",
+             "time_ms")}  # fmt: skip
+    groups: dict[tuple[str, str], list[int]] = {}
+    for i, key in enumerate(zip(cols["map"], cols["config_id"], strict=True)):
+        groups.setdefault(key, []).append(i)
+
+    def mean(name: str, idx: list[int]) -> float:
+        vals = [cols[name][i] for i in idx if cols["status"][i] == "found"]
+        return statistics.fmean(vals) if vals else math.nan
+
+    out = []
+    for (m, c), idx in groups.items():
+        found = [i for i in idx if cols["status"][i] == "found"]
+        times = [cols["time_ms"][i] for i in idx if not math.isnan(cols["time_ms"][i] or math.nan)]
+        out.append(GroupSummary(
+            map=m, config_id=c, queries=len(idx), solved_pct=100.0 * len(found) / len(idx),
+            errors=sum(1 for i in idx if cols["status"][i] in ("map_error", "invalid_query")),
+            mean_length_m=mean("length_m", idx), mean_min_clearance_m=mean("min_clearance_m", idx),
+            mean_clearance_m=mean("mean_clearance_m", idx),
+            median_time_ms=statistics.median(times) if times else math.nan,
+        ))  # fmt: skip
+    return tuple(out)

@@ -1,0 +1,159 @@
+"""Batch runs on a real LocalCluster of 2 worker processes, on 127.0.0.1 only.
+
+Each run starts and shuts down its own cluster and gives up after ``LIMIT_S``
+(the cluster is closed either way). Checked: the MovingAI suites give the
+in-process bench's lengths row for row; a worker killed mid-run loses no row
+and duplicates none; an interrupted run resumes to exactly one row per query;
+a corrupt map and an out-of-map query are error rows; every socket the run
+listens on is bound to 127.0.0.1.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import signal
+from collections import Counter
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+pytest.importorskip(
+    "distributed", reason="the batch extra is not installed (pip install clearnav[batch])"
+)
+psutil = pytest.importorskip("psutil", reason="psutil comes with distributed")
+
+from clearnav.batch import read_rows, run_batch, spec_of  # noqa: E402  # after the skip guard
+from clearnav.errors import ParameterError  # noqa: E402
+from tests.support.data import shared_data_dir  # noqa: E402
+
+LIMIT_S = 240.0
+RANDOM_SPEC: dict[str, Any] = {
+    "maps": ["scenario:corridor", "scenario:doorway"],
+    "queries": {"random": {"count": 60, "seed": 5, "min_distance_m": 2.0}},
+    "configurations": [{"id": "astar", "planner": "astar"}, {"id": "clr8", "lambda": 8}],
+    "chunk_size": 10,
+}
+
+
+def _gone(pid: int) -> bool:
+    try:
+        return bool(psutil.Process(pid).status() == psutil.STATUS_ZOMBIE)
+    except psutil.NoSuchProcess:
+        return True
+
+
+def _keys(rows: Any) -> list[tuple[str, str, str]]:
+    cols = [rows.column(c).to_pylist() for c in ("map", "query_id", "config_id")]
+    return list(zip(*cols, strict=True))
+
+
+def _assert_every_row_once(rows: Any, expected: int) -> None:
+    keys = _keys(rows)
+    repeats = [k for k, n in Counter(keys).items() if n > 1]
+    assert not repeats, f"rows written twice: {repeats[:5]}"
+    assert len(keys) == expected
+
+
+def test_the_movingai_suites_give_the_in_process_lengths_row_for_row(tmp_path: Path) -> None:
+    data = shared_data_dir()
+    folder = None if data is None else data / "movingai"
+    if folder is None or not any(folder.glob("*.scen")):
+        pytest.skip("shared data absent: movingai/*.scen (set CLEARNAV_SHARED_DATA)")
+    from clearnav.bench.movingai import run_movingai
+
+    spec = spec_of({"maps": [str(folder / "*.map")], "queries": {"scen": "auto"},
+                    "configurations": [{"id": "astar", "planner": "astar", "robot_radius": 0,
+                                        "safety_margin": 0}], "chunk_size": 1000},
+                   base=tmp_path)  # fmt: skip
+    report = run_batch(spec, tmp_path / "out", workers=2, timeout_s=LIMIT_S)
+    rows = read_rows(tmp_path / "out")
+    _assert_every_row_once(rows, spec.total_queries)
+    got = dict(zip(rows.column("query_id").to_pylist(), rows.column("length_cells").to_pylist(),
+                   strict=True))  # fmt: skip
+    bench = run_movingai([folder])
+    assert len(bench.rows) == report.rows
+    for r in bench.rows:  # ids: the .scen file's name and the row's index in it
+        qid = f"{r.scen.name.removesuffix('.scen')}:{r.index}"
+        assert got[qid] == pytest.approx(r.length, abs=1e-9), qid
+    assert all(s.solved_pct == 100.0 for s in report.summary)
+
+
+def test_a_worker_killed_mid_run_loses_no_row_and_repeats_none(tmp_path: Path) -> None:
+    spec = spec_of(RANDOM_SPEC, base=tmp_path)
+    killed: list[int] = []
+    pids: list[int] = []
+
+    def started(client: Any) -> None:
+        pids.extend(client.run(os.getpid).values())
+
+    def progress(done: int, total: int) -> None:
+        if done > 0 and not killed and done < total:
+            killed.append(pids[0])
+            os.kill(pids[0], signal.SIGKILL)  # the nanny starts another; its tasks run again
+
+    report = run_batch(spec, tmp_path / "out", workers=2, progress=progress, on_start=started,
+                       timeout_s=LIMIT_S)  # fmt: skip
+    assert killed, "the run ended before a worker could be killed"
+    assert _gone(killed[0])
+    rows = read_rows(tmp_path / "out")
+    _assert_every_row_once(rows, spec.total_queries)
+    assert report.rows == spec.total_queries == 2 * 2 * 60
+    assert not list((tmp_path / "out").rglob("*.tmp"))  # no half partition left
+
+
+def test_an_interrupted_run_resumes_to_one_row_per_query(tmp_path: Path) -> None:
+    spec = spec_of(RANDOM_SPEC, base=tmp_path)
+
+    class StopError(Exception):
+        pass
+
+    def stop_early(done: int, total: int) -> None:
+        if done >= 30:
+            raise StopError
+
+    with pytest.raises(StopError):
+        run_batch(spec, tmp_path / "out", workers=2, progress=stop_early, timeout_s=LIMIT_S)
+    written = sorted((tmp_path / "out" / "parts").rglob("part-*.parquet"))
+    assert 3 <= len(written) < len(spec.tasks())
+    with pytest.raises(ParameterError, match=r"already holds a batch run; pass --resume"):
+        run_batch(spec, tmp_path / "out", workers=2, timeout_s=LIMIT_S)
+    other = spec_of({**RANDOM_SPEC, "chunk_size": 7}, base=tmp_path)
+    with pytest.raises(ParameterError, match=r"holds the results of another spec"):
+        run_batch(other, tmp_path / "out", workers=2, resume=True, timeout_s=LIMIT_S)
+    report = run_batch(spec, tmp_path / "out", workers=2, resume=True, timeout_s=LIMIT_S)
+    assert report.tasks_skipped >= len(written) and report.tasks_run + report.tasks_skipped == len(
+        spec.tasks()
+    )
+    _assert_every_row_once(read_rows(tmp_path / "out"), spec.total_queries)
+
+
+def test_bad_maps_and_queries_become_error_rows_and_the_run_binds_loopback(tmp_path: Path) -> None:
+    (tmp_path / "corrupt.map").write_text("type octile\nheight 3\nwidth x\nmap\n...\n")
+    (tmp_path / "q.csv").write_text(
+        "map,start_x,start_y,goal_x,goal_y,query_id\n"
+        "corridor,20,60,260,20,fine\n"
+        "corridor,20,60,900,20,outside\n"
+        "corrupt,0,0,1,1,lost\n"
+    )
+    spec = spec_of({"maps": ["scenario:corridor", "corrupt.map"], "queries": {"file": "q.csv"},
+                    "configurations": [{"id": "clr8", "lambda": 8}], "paths": True},
+                   base=tmp_path)  # fmt: skip
+    listening: list[str] = []
+
+    def started(client: Any) -> None:
+        ours = {os.getpid(), *(p.pid for p in psutil.Process().children(recursive=True))}
+        listening.extend(c.laddr.ip for c in psutil.net_connections(kind="inet")
+                         if c.status == psutil.CONN_LISTEN and c.pid in ours)  # fmt: skip
+
+    report = run_batch(spec, tmp_path / "out", workers=2, on_start=started, timeout_s=LIMIT_S)
+    assert listening and set(listening) == {"127.0.0.1"}, listening
+    rows = {q: r for q, r in zip(read_rows(tmp_path / "out").column("query_id").to_pylist(),
+                                 read_rows(tmp_path / "out").to_pylist(), strict=True)}  # fmt: skip
+    assert rows["fine"]["status"] == "found" and len(rows["fine"]["path_x"]) > 2
+    assert rows["fine"]["min_clearance_m"] > 0 and not math.isnan(rows["fine"]["length_m"])
+    assert rows["outside"]["status"] == "invalid_query"
+    assert "goal cell (900, 20) is outside the 280x120 map" in rows["outside"]["reason"]
+    assert rows["lost"]["status"] == "map_error" and "corrupt.map" in rows["lost"]["reason"]
+    assert {s.map: s.errors for s in report.summary} == {"corridor": 1, "corrupt": 1}
