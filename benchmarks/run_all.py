@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import Any
 
 import bench_astar_peers
+import bench_batch
 import bench_clearance_ratio
 import bench_compile
 import bench_heapq_baseline
@@ -37,6 +38,7 @@ BENCHMARKS: tuple[tuple[str, Callable[[], dict[str, Any]]], ...] = (
     ("landmarks", bench_landmarks.run),
     ("open_world", bench_open_world.run),
     ("replan", bench_replan.run),
+    ("batch", bench_batch.run),
     ("memory", bench_memory.run),
     ("compile", bench_compile.run),
 )

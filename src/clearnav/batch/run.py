@@ -26,7 +26,7 @@ from pathlib import Path
 from typing import Any
 
 from clearnav.batch.spec import BatchSpec, Task
-from clearnav.batch.worker import TaskDone, run_task
+from clearnav.batch.worker import TaskDone, run_task, warm_worker
 from clearnav.errors import ParameterError
 
 __all__ = ["BatchReport", "GroupSummary", "read_rows", "run_batch"]
@@ -64,7 +64,10 @@ class BatchReport:
     tasks_skipped: int
     rows: int
     wall_s: float
+    warmup_s: float
+    compute_s: float
     queries_per_s: float
+    busy_s: dict[str, float]
     workers: int
     scheduler: str
     dashboard: str
@@ -111,9 +114,13 @@ def _connect(scheduler: str | None, workers: int) -> tuple[Any, Any]:
 
     if scheduler is not None:
         return None, Client(scheduler, timeout="30s")
+    # The distance transforms run numba threads, as many as cores by default: with
+    # several workers on one machine that oversubscribes it, so each worker gets
+    # its share of the cores.
+    threads = max(1, (os.cpu_count() or 1) // workers)
     cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                            host="127.0.0.1", dashboard_address="127.0.0.1:0",
-                           silence_logs=40)  # fmt: skip
+                           silence_logs=40, env={"NUMBA_NUM_THREADS": str(threads)})  # fmt: skip
     return cluster, Client(cluster)
 
 
@@ -182,16 +189,26 @@ def run_batch(
         if on_start is not None:
             on_start(client)
         n_workers = len(client.scheduler_info().get("workers", {}))
+        t_warm = time.perf_counter()
+        if todo:
+            client.run(warm_worker)  # kernels loaded once per worker, before any task
+        t_submit = time.perf_counter()
         by_key: dict[str, Task] = {t.key: t for t in todo}
+        busy: dict[str, float] = {}
+        # No worker affinity per map: tried (loose restrictions, an idle worker
+        # stealing), it left one worker with the heavy maps, 1.42x against 1.75x
+        # here (benchmarks/bench_batch.py); each worker builds a map at most once.
         futures = [client.submit(run_task, t, str(out_dir.resolve()), key=f"batch-{t.key}",
                                  pure=False, retries=RETRIES) for t in todo]  # fmt: skip
         for future in as_completed(futures, timeout=timeout_s):
             result: TaskDone = future.result()
+            busy[result.worker] = busy.get(result.worker, 0.0) + result.seconds
             done_rows += by_key[result.key].size
             manifest["done"].append(result.key)
             _write_json(out_dir / MANIFEST, manifest)
             if progress is not None:
                 progress(done_rows, total_rows)
+        t_done = time.perf_counter()
         dashboard = getattr(client, "dashboard_link", "") or ""
         address = client.scheduler.address if client.scheduler is not None else str(scheduler)
     finally:
@@ -201,10 +218,12 @@ def run_batch(
     wall = time.perf_counter() - started
     rows = read_rows(out_dir)
     ran = sum(t.size for t in todo)
+    compute = t_done - t_submit
     return BatchReport(
         out=out_dir, tasks=len(tasks), tasks_run=len(todo), tasks_skipped=skipped,
-        rows=rows.num_rows, wall_s=wall, queries_per_s=ran / wall if wall > 0 else math.nan,
-        workers=n_workers, scheduler=address, dashboard=dashboard, summary=summarise(rows),
+        rows=rows.num_rows, wall_s=wall, warmup_s=t_submit - t_warm, compute_s=compute,
+        queries_per_s=ran / compute if compute > 0 else math.nan, busy_s=busy, workers=n_workers,
+        scheduler=address, dashboard=dashboard, summary=summarise(rows),
     )  # fmt: skip
 
 

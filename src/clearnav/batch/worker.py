@@ -24,7 +24,7 @@ from typing import Any
 from clearnav.batch.spec import Configuration, MapRef, Query, RandomQueries, Task
 from clearnav.errors import ClearnavError, RequestError
 
-__all__ = ["CACHE_SIZE", "SCHEMA_FIELDS", "TaskDone", "run_task"]
+__all__ = ["CACHE_SIZE", "SCHEMA_FIELDS", "TaskDone", "run_task", "warm_worker"]
 
 CACHE_SIZE = 4
 
@@ -62,6 +62,7 @@ class _Loaded:
         self.error = error
 
 
+_grids: OrderedDict[str, Any] = OrderedDict()  # source -> OccupancyGrid
 _cache: OrderedDict[tuple[str, str], _Loaded] = OrderedDict()
 _pairs: OrderedDict[tuple[str, RandomQueries], list[Query] | str] = OrderedDict()
 _lock = threading.Lock()
@@ -74,10 +75,25 @@ def _remember(cache: OrderedDict[Any, Any], key: Any, value: Any) -> None:
         cache.popitem(last=False)
 
 
+def _grid(source: str) -> Any:
+    """The map read from ``source``, once per worker: the navigation maps built from the
+    same grid object and parameters are then shared (:func:`navigation_map` caches per
+    grid), by the configurations that share a clearance policy and robot and by the
+    random pairs."""
+    from clearnav.maps import load_map
+
+    with _lock:
+        hit = _grids.get(source)
+    if hit is None:
+        hit = load_map(source)
+        with _lock:
+            _remember(_grids, source, hit)
+    return hit
+
+
 def _load(m: MapRef, config: Configuration) -> _Loaded:
     """The map built for ``config`` (cached per worker), or the reason it cannot be."""
     from clearnav.grid.navmap import navigation_map
-    from clearnav.maps import load_map
     from clearnav.planning.registry import GridPlanner
 
     key = (m.source, config.id)
@@ -88,8 +104,7 @@ def _load(m: MapRef, config: Configuration) -> _Loaded:
             return hit
     search, penalty, clearance, robot = config.groups()
     try:
-        grid = load_map(m.source)
-        nav = navigation_map(grid, clearance, robot_radius_m=robot.robot_radius_m)
+        nav = navigation_map(_grid(m.source), clearance, robot_radius_m=robot.robot_radius_m)
         # Every query is a search: a repeated goal must not be answered from a field.
         loaded = _Loaded(nav, GridPlanner.from_params(nav, search, penalty, cache_goal=False))
     except (ClearnavError, OSError, ValueError) as exc:
@@ -103,7 +118,6 @@ def _random_queries(m: MapRef, spec: RandomQueries) -> list[Query] | str:
     """The seeded pairs of a map (the same on every worker), or why there are none."""
     from clearnav.bench.pairs import sample_pairs
     from clearnav.grid.navmap import ClearanceParams, navigation_map
-    from clearnav.maps import load_map
 
     key = (m.source, spec)
     with _lock:
@@ -111,7 +125,7 @@ def _random_queries(m: MapRef, spec: RandomQueries) -> list[Query] | str:
     if hit is not None:
         return hit
     try:
-        nav = navigation_map(load_map(m.source), ClearanceParams(),
+        nav = navigation_map(_grid(m.source), ClearanceParams(),
                              robot_radius_m=spec.robot_radius_m)  # fmt: skip
         pairs = sample_pairs(nav, count=spec.count, seed=spec.seed,
                              min_distance_m=spec.min_distance_m)  # fmt: skip
@@ -175,6 +189,20 @@ def _rows(task: Task) -> list[dict[str, Any]]:
                 row["path_y"] = r.path_cells[:, 1].astype("int32").tolist()
         out.append(row)
     return out
+
+
+def warm_worker() -> float:
+    """Load every kernel a task runs (numba's on-disk cache, or compile once); seconds."""
+    import numpy as np
+
+    from clearnav.grid.navmap import NavigationMap
+    from clearnav.grid.occupancy import OccupancyGrid
+    from clearnav.planning import warm_up
+
+    t0 = time.perf_counter()
+    NavigationMap.build(OccupancyGrid(np.eye(3, dtype=bool)))
+    warm_up()
+    return time.perf_counter() - t0
 
 
 def schema(paths: bool) -> Any:

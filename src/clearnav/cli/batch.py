@@ -84,7 +84,7 @@ def run(args: argparse.Namespace) -> int:
         return EXIT_OK
     print(f"{report.rows} rows in {report.out / 'parts'} ({report.tasks_run} tasks run, "
           f"{report.tasks_skipped} already done) on {report.workers} workers, "
-          f"{report.wall_s:.1f} s, {report.queries_per_s:.0f} queries/s")  # fmt: skip
+          f"{report.wall_s:.1f} s in all, {report.queries_per_s:.0f} queries/s while planning")  # fmt: skip
     print()
     print(
         "| map | configuration | queries | solved % | errors | mean length m | "
