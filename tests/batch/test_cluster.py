@@ -157,3 +157,45 @@ def test_bad_maps_and_queries_become_error_rows_and_the_run_binds_loopback(tmp_p
     assert "goal cell (900, 20) is outside the 280x120 map" in rows["outside"]["reason"]
     assert rows["lost"]["status"] == "map_error" and "corrupt.map" in rows["lost"]["reason"]
     assert {s.map: s.errors for s in report.summary} == {"corridor": 1, "corrupt": 1}
+
+
+def _cli_json(capsys: pytest.CaptureFixture[str], argv: list[str], code: int = 0) -> Any:
+    import json
+
+    from clearnav.cli.main import main
+
+    capsys.readouterr()
+    assert main(argv) == code
+    return json.loads(capsys.readouterr().out)
+
+
+def _without_times(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    return [{k: v for k, v in r.items() if k != "time_ms"} for r in rows]
+
+
+def test_bench_movingai_and_rosmap_run_on_the_cluster_with_the_same_rows(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    import numpy as np
+
+    from clearnav.grid import OccupancyGrid
+    from clearnav.maps import write_movingai_map, write_rosmap
+
+    occ = np.zeros((30, 40), dtype=bool)
+    occ[5:25, 20] = True
+    write_movingai_map(OccupancyGrid(occ), tmp_path / "m.map")
+    rows = [f"0\tm.map\t40\t30\t{x}\t{y}\t{39 - x}\t{29 - y}\t0" for x, y in
+            ((1, 1), (2, 15), (5, 28), (10, 3), (0, 20))]  # fmt: skip
+    (tmp_path / "m.map.scen").write_text("version 1\n" + "\n".join(rows) + "\n")
+    argv = ["bench", "movingai", str(tmp_path / "m.map.scen"), "--json", "--quiet"]
+    here = _cli_json(capsys, argv, code=1)  # the rows' optimal lengths are 0: mismatches
+    there = _cli_json(capsys, [*argv, "--workers", "2"], code=1)
+    assert _without_times(there["rows"]) == _without_times(here["rows"])
+    write_rosmap(OccupancyGrid(np.pad(occ, 2, constant_values=True), resolution_m=0.1),
+                 tmp_path / "room.yaml")  # fmt: skip
+    argv = ["bench", "rosmap", str(tmp_path / "room.yaml"), "--pairs", "12", "--min-distance-m",
+            "1.0", "--json", "--quiet"]  # fmt: skip
+    here = _cli_json(capsys, argv)
+    there = _cli_json(capsys, [*argv, "--workers", "2"])
+    assert _without_times(there["pairs"]) == _without_times(here["pairs"])
+    assert len(there["pairs"]) == 24

@@ -44,13 +44,30 @@ from clearnav.grid.navmap import ClearanceParams
 from clearnav.maps.movingai import find_map_for_scen, read_scen
 from clearnav.maps.scenarios import scenario_names
 from clearnav.params import from_mapping, specs
+from clearnav.planning.metrics import MetricsParams
 from clearnav.planning.params import PenaltyParams, SearchParams
 from clearnav.robot.params import RobotParams
 
-__all__ = ["BatchSpec", "Configuration", "MapRef", "Query", "RandomQueries", "Task", "load_spec"]
+__all__ = [
+    "BatchSpec",
+    "Configuration",
+    "MapRef",
+    "Query",
+    "RandomQueries",
+    "Task",
+    "load_spec",
+    "make_spec",
+    "spec_of",
+]
 
 # Parameter groups a configuration may set, in the schema's public names.
-CONFIG_GROUPS: tuple[type, ...] = (SearchParams, PenaltyParams, ClearanceParams, RobotParams)
+CONFIG_GROUPS: tuple[type, ...] = (
+    SearchParams,
+    PenaltyParams,
+    ClearanceParams,
+    RobotParams,
+    MetricsParams,
+)
 MAP_SUFFIXES = (".map", ".yaml", ".yml", ".png", ".pgm", ".npy")
 DEFAULT_CHUNK = 256
 _ID = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._-]{0,63}$")
@@ -63,15 +80,17 @@ class Configuration:
     id: str
     params: Mapping[str, Any]
 
-    def groups(self) -> tuple[SearchParams, PenaltyParams, ClearanceParams, RobotParams]:
+    def groups(
+        self,
+    ) -> tuple[SearchParams, PenaltyParams, ClearanceParams, RobotParams, MetricsParams]:
         """The parameter objects (validated: a bad value raises ParameterError)."""
         out: list[Any] = []
         for cls in CONFIG_GROUPS:
             names = {s.public for s in specs(cls)}
             values = {k: v for k, v in self.params.items() if k in names}
             out.append(from_mapping(cls, values, source=f"configuration {self.id!r}"))
-        search, penalty, clearance, robot = out
-        return search, penalty, clearance, robot
+        search, penalty, clearance, robot, metrics = out
+        return search, penalty, clearance, robot, metrics
 
 
 @dataclass(frozen=True)
@@ -221,12 +240,25 @@ def spec_of(raw: Any, *, base: Path, name: str = "batch spec") -> BatchSpec:
         raise ParameterError(f"{name}: queries must be scen, file or random, got {kind!r}")
     if not maps:
         raise ParameterError(f"{name}: no maps to plan on")
+    return make_spec(maps, configs, queries, random, chunk, paths)
+
+
+def make_spec(
+    maps: Sequence[MapRef],
+    configs: Sequence[Configuration],
+    queries: Mapping[str, Sequence[Query]] | None = None,
+    random: RandomQueries | None = None,
+    chunk_size: int = DEFAULT_CHUNK,
+    paths: bool = False,
+) -> BatchSpec:
+    """A :class:`BatchSpec` from its parts (the benches build theirs so), with its digest."""
+    qs = {k: tuple(v) for k, v in (queries or {}).items()}
     digest = hashlib.sha256(json.dumps(
         {"maps": [m.__dict__ for m in maps], "configs": [[c.id, dict(c.params)] for c in configs],
-         "queries": {k: [[q.id, *q.start, *q.goal] for q in v] for k, v in queries.items()},
-         "random": None if random is None else random.__dict__, "chunk": chunk, "paths": paths},
-        sort_keys=True, default=str).encode()).hexdigest()[:16]  # fmt: skip
-    return BatchSpec(tuple(maps), configs, queries, random, chunk, paths, digest)
+         "queries": {k: [[q.id, *q.start, *q.goal] for q in v] for k, v in qs.items()},
+         "random": None if random is None else random.__dict__, "chunk": chunk_size,
+         "paths": paths}, sort_keys=True, default=str).encode()).hexdigest()[:16]  # fmt: skip
+    return BatchSpec(tuple(maps), tuple(configs), qs, random, chunk_size, paths, digest)
 
 
 def _configurations(raw: Any, name: str) -> tuple[Configuration, ...]:

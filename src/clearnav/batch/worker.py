@@ -35,6 +35,7 @@ SCHEMA_FIELDS: tuple[tuple[str, str], ...] = (
     ("start_x", "int32"), ("start_y", "int32"), ("goal_x", "int32"), ("goal_y", "int32"),
     ("optimal_length", "float64"), ("length_cells", "float64"), ("length_m", "float64"),
     ("cost", "float64"), ("min_clearance_m", "float64"), ("mean_clearance_m", "float64"),
+    ("safe_pct", "float64"),
     ("expansions", "int64"), ("time_ms", "float64"),
 )  # fmt: skip
 # Paths, when the spec asks for them: the cells' x and y as two list columns.
@@ -56,10 +57,12 @@ class TaskDone:
 class _Loaded:
     """A map's navigation map and planner for one configuration, or why there is none."""
 
-    def __init__(self, nav: Any = None, planner: Any = None, error: str = "") -> None:
+    def __init__(self, nav: Any = None, planner: Any = None, error: str = "",
+                 safe_margin_m: float = 0.0) -> None:  # fmt: skip
         self.nav = nav
         self.planner = planner
         self.error = error
+        self.safe_margin_m = safe_margin_m
 
 
 _grids: OrderedDict[str, Any] = OrderedDict()  # source -> OccupancyGrid
@@ -102,11 +105,12 @@ def _load(m: MapRef, config: Configuration) -> _Loaded:
         if hit is not None:
             _cache.move_to_end(key)
             return hit
-    search, penalty, clearance, robot = config.groups()
+    search, penalty, clearance, robot, metrics = config.groups()
     try:
         nav = navigation_map(_grid(m.source), clearance, robot_radius_m=robot.robot_radius_m)
         # Every query is a search: a repeated goal must not be answered from a field.
-        loaded = _Loaded(nav, GridPlanner.from_params(nav, search, penalty, cache_goal=False))
+        loaded = _Loaded(nav, GridPlanner.from_params(nav, search, penalty, cache_goal=False),
+                         safe_margin_m=metrics.safe_margin_m)  # fmt: skip
     except (ClearnavError, OSError, ValueError) as exc:
         loaded = _Loaded(error=f"{type(exc).__name__}: {exc}")
     with _lock:
@@ -162,7 +166,7 @@ def _rows(task: Task) -> list[dict[str, Any]]:
             "status": "", "reason": "", "start_x": q.start[0], "start_y": q.start[1],
             "goal_x": q.goal[0], "goal_y": q.goal[1], "optimal_length": q.optimal_length,
             "length_cells": nan, "length_m": nan, "cost": nan, "min_clearance_m": nan,
-            "mean_clearance_m": nan, "expansions": 0, "time_ms": nan,
+            "mean_clearance_m": nan, "safe_pct": nan, "expansions": 0, "time_ms": nan,
         }  # fmt: skip
         if task.paths:
             row["path_x"], row["path_y"] = [], []
@@ -180,10 +184,11 @@ def _rows(task: Task) -> list[dict[str, Any]]:
                    time_ms=r.time_ms)  # fmt: skip
         if r.found:
             res = loaded.nav.grid.resolution_m
-            m = path_metrics(r.path_cells, loaded.nav)
+            m = path_metrics(r.path_cells, loaded.nav, safe_margin_m=loaded.safe_margin_m)
             row.update(length_cells=r.length_cells, length_m=r.length_m,
                        min_clearance_m=m.min_clearance * res,
-                       mean_clearance_m=m.mean_clearance * res)  # fmt: skip
+                       mean_clearance_m=m.mean_clearance * res,
+                       safe_pct=100.0 * m.safe_fraction)  # fmt: skip
             if task.paths:
                 row["path_x"] = r.path_cells[:, 0].astype("int32").tolist()
                 row["path_y"] = r.path_cells[:, 1].astype("int32").tolist()

@@ -281,6 +281,8 @@ def run_movingai(
     limit: int | None = None,
     heuristic: HeuristicName | None = None,
     progress: ProgressCallback | None = None,
+    scheduler: str | None = None,
+    workers: int | None = None,
 ) -> MovingAIReport:
     """Solve the rows of MovingAI ``.scen`` files with A* and compare with the optimal lengths.
 
@@ -296,7 +298,13 @@ def run_movingai(
         A*'s heuristic (default octile, exact on an empty 8-connected grid); an
         inadmissible one (manhattan) is refused.
     progress : callable, optional
-        ``progress(done, total)`` after every row, counting rows over all files.
+        ``progress(done, total)`` after every row, counting rows over all files
+        (after every task on a cluster).
+    scheduler, workers : optional
+        Run on a Dask cluster through :func:`clearnav.batch.run_batch` (the
+        ``batch`` extra): a scheduler's address, or ``workers`` processes of a
+        local cluster on 127.0.0.1. The same rows, lengths and checks; each
+        worker times its own searches.
 
     Returns
     -------
@@ -329,6 +337,8 @@ def run_movingai(
     """
     suites = load_suites(paths, limit=limit)
     total = sum(len(s.entries) for s in suites)
+    if scheduler is not None or workers is not None:
+        return _on_cluster(suites, heuristic, progress, scheduler, workers or 2)
     warm_up()
     all_rows: list[MovingAIRow] = []
     summaries: list[MovingAIMapSummary] = []
@@ -358,6 +368,62 @@ def run_movingai(
             )
             if progress is not None:
                 progress(len(all_rows) + len(rows), total)
+        all_rows += rows
+        summaries.append(_summary(suite, rows))
+    return MovingAIReport(rows=tuple(all_rows), maps=tuple(summaries))
+
+
+def _on_cluster(
+    suites: Sequence[ScenSuite],
+    heuristic: HeuristicName | None,
+    progress: ProgressCallback | None,
+    scheduler: str | None,
+    workers: int,
+) -> MovingAIReport:
+    """The same rows planned by :func:`clearnav.batch.run_batch` on a Dask cluster."""
+    import tempfile
+
+    from clearnav.batch import read_rows, run_batch
+    from clearnav.batch.spec import Configuration, MapRef, Query, make_spec
+
+    maps: dict[Path, MapRef] = {}
+    queries: dict[str, list[Query]] = {}
+    for suite in suites:
+        ref = maps.setdefault(suite.map_path.resolve(), MapRef(f"m{len(maps)}",
+                                                                str(suite.map_path.resolve())))  # fmt: skip
+        stem = suite.scen.name.removesuffix(".scen")
+        queries.setdefault(ref.id, []).extend(
+            Query(f"{stem}:{e.index}", e.start, e.goal, e.optimal_length) for e in suite.entries
+        )
+    # The MovingAI convention on the map as it is: a point robot, no margin.
+    params: dict[str, object] = {"planner": "astar", "robot_radius": 0.0, "safety_margin": 0.0}
+    if heuristic is not None:
+        params["heuristic"] = heuristic
+    spec = make_spec(list(maps.values()), [Configuration("astar", params)], queries,
+                     chunk_size=500)  # fmt: skip
+    with tempfile.TemporaryDirectory(prefix="clearnav-movingai-") as tmp:
+        run_batch(spec, tmp, scheduler=scheduler, workers=workers, progress=progress)
+        table = read_rows(tmp)
+    got = {(m, q): (s, length, t, e) for m, q, s, length, t, e in zip(
+        *(table.column(c).to_pylist() for c in ("map", "query_id", "status", "length_cells",
+                                                 "time_ms", "expansions")), strict=True)}  # fmt: skip
+    all_rows: list[MovingAIRow] = []
+    summaries: list[MovingAIMapSummary] = []
+    for suite in suites:
+        ref = maps[suite.map_path.resolve()]
+        stem = suite.scen.name.removesuffix(".scen")
+        rows = []
+        for entry in suite.entries:
+            status, length, time_ms, expansions = got[(ref.id, f"{stem}:{entry.index}")]
+            found = status == "found"
+            length = length if found else math.inf
+            tolerance = entry.tolerance()
+            rows.append(MovingAIRow(
+                scen=suite.scen, index=entry.index, start=entry.start, goal=entry.goal,
+                optimal=entry.optimal_length, length=length, tolerance=tolerance,
+                ok=found and abs(length - entry.optimal_length) <= tolerance,
+                time_ms=time_ms, expansions=expansions,
+            ))  # fmt: skip
         all_rows += rows
         summaries.append(_summary(suite, rows))
     return MovingAIReport(rows=tuple(all_rows), maps=tuple(summaries))

@@ -211,3 +211,25 @@ def load_map_of(args: Any) -> tuple[Any, str]:
     else:
         source = "default: the format carries none, pass --resolution"
     return grid, source
+
+
+def add_cluster_flags(p: Any) -> None:
+    """``--scheduler ADDRESS`` and ``--workers N``: run on a Dask cluster (``clearnav batch``'s)."""
+    p.add_argument("--scheduler", metavar="ADDRESS", default=None,
+                   help="run on this Dask scheduler (tcp://host:8786), as clearnav batch does")  # fmt: skip
+    p.add_argument("--workers", type=int, default=None, metavar="N",
+                   help="run on a local Dask cluster of N worker processes on 127.0.0.1")  # fmt: skip
+
+
+def cluster_of(args: Any) -> dict[str, Any]:
+    """The ``scheduler``/``workers`` keywords of a bench run (empty: in this process)."""
+    if args.workers is not None and args.workers < 1:
+        raise UsageError(f"--workers must be a positive integer, got {args.workers}")
+    if args.scheduler is None and args.workers is None:
+        return {}
+    try:
+        import distributed  # noqa: F401
+    except ImportError:  # pragma: no cover - the extra is part of every install here
+        raise UsageError("--scheduler and --workers need the batch extra "
+                         "(pip install clearnav[batch])") from None  # fmt: skip
+    return {"scheduler": args.scheduler, "workers": args.workers}

@@ -19,8 +19,10 @@ from clearnav.cli._common import (
     EXIT_NO_PATH,
     EXIT_OK,
     UsageError,
+    add_cluster_flags,
     add_memory_flags,
     add_quiet_flag,
+    cluster_of,
     memory_policy,
     plot_dir,
     print_json,
@@ -55,6 +57,7 @@ def register(sub: Any) -> None:
         "named in the rows, next to the .scen",
     )
     p.add_argument("--limit", type=int, default=None, metavar="N", help="first N rows per file")
+    add_cluster_flags(p)
     add_schema_flags(p, (SearchParams,), skip=_ALL_BUT_HEURISTIC)
     add_params_file(p)
     p.add_argument("--json", action="store_true", help='print {"rows": [...], "maps": [...]}')
@@ -115,7 +118,7 @@ def run(args: argparse.Namespace) -> int:
         with memory_policy(args):
             report = run_movingai(args.paths, limit=args.limit,
                                   heuristic=resolve(args, SearchParams).heuristic,
-                                  progress=progress)  # fmt: skip
+                                  progress=progress, **cluster_of(args))  # fmt: skip
     finally:
         progress.close()
     wall_s = time.perf_counter() - t0

@@ -24,8 +24,10 @@ from clearnav.bench.rosmap import (
 from clearnav.cli._common import (
     EXIT_OK,
     UsageError,
+    add_cluster_flags,
     add_memory_flags,
     add_quiet_flag,
+    cluster_of,
     memory_policy,
     print_json,
 )
@@ -76,6 +78,7 @@ def register(sub: Any) -> None:
     add_schema_flags(p, (ClearanceParams,), title="clearance model")
     add_schema_flags(p, (MetricsParams,), title="path metrics")
     add_params_file(p)
+    add_cluster_flags(p)
     p.add_argument("--json", action="store_true", help='print {"pairs": [...], "summary": [...]}')
     add_quiet_flag(p)
     add_memory_flags(p)
@@ -223,7 +226,8 @@ def run(args: argparse.Namespace) -> int:
     with memory_policy(args):
         grid = read_rosmap(args.map)
         with Progress(f"rosmap {grid.name} queries", "queries", quiet=args.quiet) as progress:
-            report = run_rosmap_bench(grid, config, progress=progress)
+            report = run_rosmap_bench(grid, config, progress=progress, source=str(args.map),
+                                      **cluster_of(args))  # fmt: skip
     wall_s = time.perf_counter() - t0
     if args.json:
         print_json(report.as_dict())
