@@ -10,10 +10,11 @@ package on its own floor or above:
   floor 2  clearnav.control                     follows a path, reading the robot's state
   floor 3  clearnav.sim                         moves the robot under a controller
   floor 4  clearnav.bench, .ros_interface      benchmarks; the ROS nodes' interface as data
-  floor 5  clearnav.viz, .record, .ros          outputs: figures, bags, ROS nodes
-  floor 6  clearnav (the package's __init__)    the curated API: nothing below imports it
-  floor 7  clearnav.cli                         the command
-  floor 8  clearnav.web                         the browser workbench: it answers requests
+  floor 5  clearnav.batch                       planning on a Dask cluster (the benches' queries too)
+  floor 6  clearnav.viz, .record, .ros          outputs: figures, bags, ROS nodes
+  floor 7  clearnav (the package's __init__)    the curated API: nothing below imports it
+  floor 8  clearnav.cli                         the command
+  floor 9  clearnav.web                         the browser workbench: it answers requests
                                                 with the commands' own code (plan_from_args,
                                                 outcome_json), so its JSON is theirs
 
@@ -48,6 +49,7 @@ FLOORS: tuple[frozenset[str], ...] = (
     frozenset({"clearnav.control"}),
     frozenset({"clearnav.sim"}),
     frozenset({"clearnav.bench", "clearnav.ros_interface"}),
+    frozenset({"clearnav.batch"}),
     frozenset({"clearnav.viz", "clearnav.record", "clearnav.ros"}),
     frozenset({"clearnav"}),
     frozenset({"clearnav.cli"}),

@@ -32,6 +32,7 @@ from clearnav.errors import ParameterError
 __all__ = ["BatchReport", "GroupSummary", "read_rows", "run_batch"]
 
 MANIFEST = "manifest.json"
+MANIFEST_EVERY_S = 1.0
 # A task whose worker died is run again by the scheduler up to this many times.
 RETRIES = 3
 
@@ -200,14 +201,20 @@ def run_batch(
         # here (benchmarks/bench_batch.py); each worker builds a map at most once.
         futures = [client.submit(run_task, t, str(out_dir.resolve()), key=f"batch-{t.key}",
                                  pure=False, retries=RETRIES) for t in todo]  # fmt: skip
+        last_write = time.perf_counter()
         for future in as_completed(futures, timeout=timeout_s):
             result: TaskDone = future.result()
             busy[result.worker] = busy.get(result.worker, 0.0) + result.seconds
             done_rows += by_key[result.key].size
             manifest["done"].append(result.key)
-            _write_json(out_dir / MANIFEST, manifest)
+            # At most once a second: rewriting it per task would cost O(tasks²) on
+            # a big run. The partitions, not the manifest, say what is done.
+            if time.perf_counter() - last_write >= MANIFEST_EVERY_S:
+                _write_json(out_dir / MANIFEST, manifest)
+                last_write = time.perf_counter()
             if progress is not None:
                 progress(done_rows, total_rows)
+        _write_json(out_dir / MANIFEST, manifest)
         t_done = time.perf_counter()
         dashboard = getattr(client, "dashboard_link", "") or ""
         address = client.scheduler.address if client.scheduler is not None else str(scheduler)

@@ -16,7 +16,7 @@ from __future__ import annotations
 import math
 import os
 import statistics
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -35,10 +35,18 @@ __all__ = [
     "MovingAIReport",
     "MovingAIRow",
     "ProgressCallback",
+    "RowSolver",
     "ScenSuite",
     "collect_scen_files",
     "load_suites",
     "run_movingai",
+]
+
+
+# solve(suites, heuristic, progress) -> per suite, per row: (found, length, time_ms, expansions)
+RowSolver = Callable[
+    [Sequence["ScenSuite"], "HeuristicName | None", "ProgressCallback | None"],
+    Sequence[Sequence[tuple[bool, float, float, int]]],
 ]
 
 
@@ -281,8 +289,7 @@ def run_movingai(
     limit: int | None = None,
     heuristic: HeuristicName | None = None,
     progress: ProgressCallback | None = None,
-    scheduler: str | None = None,
-    workers: int | None = None,
+    solve: RowSolver | None = None,
 ) -> MovingAIReport:
     """Solve the rows of MovingAI ``.scen`` files with A* and compare with the optimal lengths.
 
@@ -300,11 +307,12 @@ def run_movingai(
     progress : callable, optional
         ``progress(done, total)`` after every row, counting rows over all files
         (after every task on a cluster).
-    scheduler, workers : optional
-        Run on a Dask cluster through :func:`clearnav.batch.run_batch` (the
-        ``batch`` extra): a scheduler's address, or ``workers`` processes of a
-        local cluster on 127.0.0.1. The same rows, lengths and checks; each
-        worker times its own searches.
+    solve : callable, optional
+        ``solve(suites, heuristic, progress)`` plans every row elsewhere and returns,
+        per suite and in row order, ``(found, length_cells, time_ms, expansions)``
+        (:func:`clearnav.batch.benches.movingai_on_cluster` runs them on a Dask
+        cluster); the rows are then checked here as always. None (the default)
+        plans them in this process.
 
     Returns
     -------
@@ -337,8 +345,8 @@ def run_movingai(
     """
     suites = load_suites(paths, limit=limit)
     total = sum(len(s.entries) for s in suites)
-    if scheduler is not None or workers is not None:
-        return _on_cluster(suites, heuristic, progress, scheduler, workers or 2)
+    if solve is not None:
+        return _report_of(suites, solve(suites, heuristic, progress))
     warm_up()
     all_rows: list[MovingAIRow] = []
     summaries: list[MovingAIMapSummary] = []
@@ -373,49 +381,16 @@ def run_movingai(
     return MovingAIReport(rows=tuple(all_rows), maps=tuple(summaries))
 
 
-def _on_cluster(
-    suites: Sequence[ScenSuite],
-    heuristic: HeuristicName | None,
-    progress: ProgressCallback | None,
-    scheduler: str | None,
-    workers: int,
+def _report_of(
+    suites: Sequence[ScenSuite], solved: Sequence[Sequence[tuple[bool, float, float, int]]]
 ) -> MovingAIReport:
-    """The same rows planned by :func:`clearnav.batch.run_batch` on a Dask cluster."""
-    import tempfile
-
-    from clearnav.batch import read_rows, run_batch
-    from clearnav.batch.spec import Configuration, MapRef, Query, make_spec
-
-    maps: dict[Path, MapRef] = {}
-    queries: dict[str, list[Query]] = {}
-    for suite in suites:
-        ref = maps.setdefault(suite.map_path.resolve(), MapRef(f"m{len(maps)}",
-                                                                str(suite.map_path.resolve())))  # fmt: skip
-        stem = suite.scen.name.removesuffix(".scen")
-        queries.setdefault(ref.id, []).extend(
-            Query(f"{stem}:{e.index}", e.start, e.goal, e.optimal_length) for e in suite.entries
-        )
-    # The MovingAI convention on the map as it is: a point robot, no margin.
-    params: dict[str, object] = {"planner": "astar", "robot_radius": 0.0, "safety_margin": 0.0}
-    if heuristic is not None:
-        params["heuristic"] = heuristic
-    spec = make_spec(list(maps.values()), [Configuration("astar", params)], queries,
-                     chunk_size=500)  # fmt: skip
-    with tempfile.TemporaryDirectory(prefix="clearnav-movingai-") as tmp:
-        run_batch(spec, tmp, scheduler=scheduler, workers=workers, progress=progress)
-        table = read_rows(tmp)
-    got = {(m, q): (s, length, t, e) for m, q, s, length, t, e in zip(
-        *(table.column(c).to_pylist() for c in ("map", "query_id", "status", "length_cells",
-                                                 "time_ms", "expansions")), strict=True)}  # fmt: skip
+    """The report of rows solved elsewhere: ``solved[i][j]`` for suite i's row j."""
     all_rows: list[MovingAIRow] = []
     summaries: list[MovingAIMapSummary] = []
-    for suite in suites:
-        ref = maps[suite.map_path.resolve()]
-        stem = suite.scen.name.removesuffix(".scen")
+    for suite, answers in zip(suites, solved, strict=True):
         rows = []
-        for entry in suite.entries:
-            status, length, time_ms, expansions = got[(ref.id, f"{stem}:{entry.index}")]
-            found = status == "found"
+        for entry, (found, length, time_ms, expansions) in zip(suite.entries, answers,
+                                                               strict=True):  # fmt: skip
             length = length if found else math.inf
             tolerance = entry.tolerance()
             rows.append(MovingAIRow(

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import math
 import statistics
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -42,6 +42,7 @@ from clearnav.robot.params import RobotParams
 __all__ = [
     "ComparisonToAstar",
     "NoFreePairError",
+    "PairPlanner",
     "PairResult",
     "PlannerSummary",
     "PlanningPair",
@@ -58,6 +59,13 @@ REFERENCE_PLANNER = "astar"
 _PAIR_KEYS = ("pair", "planner", "lambda", "status", "start", "goal", "distance_m")
 _MAP_KEYS = ("name", "width", "height", "resolution_m", "free_cells", "passable_cells",
              "d_min_cells", "safe_clearance_m", "clearance_ms")  # fmt: skip
+
+
+# plan_pairs(nav, config, pairs, progress) -> every pair with every run, pair-major.
+PairPlanner = Callable[
+    [NavigationMap, "RosmapBenchConfig", Sequence[PlanningPair], "ProgressCallback | None"],
+    tuple["PairResult", ...],
+]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -398,9 +406,7 @@ def run_rosmap_bench(
     config: RosmapBenchConfig | None = None,
     *,
     progress: ProgressCallback | None = None,
-    source: str | None = None,
-    scheduler: str | None = None,
-    workers: int | None = None,
+    plan_pairs: PairPlanner | None = None,
 ) -> RosmapReport:
     """Plan seeded random pairs on a map with every configured planner and λ.
 
@@ -416,12 +422,12 @@ def run_rosmap_bench(
     progress : callable, optional
         ``progress(done, total)`` after every planned query,
         ``total = pairs × len(config.runs())`` (after every task on a cluster).
-    source, scheduler, workers : optional
-        Plan on a Dask cluster through :func:`clearnav.batch.run_batch` (the
-        ``batch`` extra): ``source`` is the map's file, which the workers load;
-        ``scheduler`` a scheduler's address, or ``workers`` processes of a local
-        cluster on 127.0.0.1. The pairs are drawn here, so the same ones; each
-        worker times its own searches.
+    plan_pairs : callable, optional
+        ``plan_pairs(nav, config, pairs, progress)`` plans every pair with every
+        run elsewhere and returns their :class:`PairResult` s, pair-major
+        (:func:`clearnav.batch.benches.rosmap_on_cluster` runs them on a Dask
+        cluster). The pairs are drawn here, so they are the same ones. None
+        (the default) plans them in this process.
 
     Returns
     -------
@@ -462,60 +468,12 @@ def run_rosmap_bench(
     NavigationMap.build(OccupancyGrid(np.eye(2, dtype=bool)))
     nav = NavigationMap.build(grid, cfg.clearance, robot_radius_m=cfg.robot_radius_m)
     pairs = sample_pairs(nav, count=cfg.pairs, seed=cfg.seed, min_distance_m=cfg.min_distance_m)
-    if scheduler is not None or workers is not None:
-        if source is None:
-            raise ParameterError("a cluster run needs the map's source file (source=...)")
-        results = _on_cluster(source, cfg, pairs, progress, scheduler, workers or 2)
-        return _report(nav, cfg, pairs, results)
+    if plan_pairs is not None:
+        return _report(nav, cfg, pairs, plan_pairs(nav, cfg, pairs, progress))
     warm_up()
     planners = _planners(nav, cfg)
     results = _plan_pairs(nav, cfg, planners, pairs, progress)
     return _report(nav, cfg, pairs, results)
-
-
-def _on_cluster(
-    source: str,
-    cfg: RosmapBenchConfig,
-    pairs: Sequence[PlanningPair],
-    progress: ProgressCallback | None,
-    scheduler: str | None,
-    workers: int,
-) -> tuple[PairResult, ...]:
-    """Every pair with every run, planned by :func:`clearnav.batch.run_batch`."""
-    import tempfile
-
-    from clearnav.batch import read_rows, run_batch
-    from clearnav.batch.spec import Configuration, MapRef, Query, make_spec
-
-    base = {"robot_radius": cfg.robot_radius_m, "safe_margin": cfg.safe_margin_m,
-            **to_mapping(cfg.clearance)}  # fmt: skip
-    configs = []
-    for k, (name, lam) in enumerate(cfg.runs()):
-        params: dict[str, object] = {**base, "planner": name}
-        if lam is not None:
-            params.update({"lambda": lam, "penalty": cfg.penalty})
-        configs.append(Configuration(f"run{k}", params))
-    queries = [Query(str(i), p.start, p.goal) for i, p in enumerate(pairs)]
-    spec = make_spec([MapRef("map", source)], configs, {"map": queries}, chunk_size=50)
-    with tempfile.TemporaryDirectory(prefix="clearnav-rosmap-") as tmp:
-        run_batch(spec, tmp, scheduler=scheduler, workers=workers, progress=progress)
-        table = read_rows(tmp)
-    rows = {(r["config_id"], r["query_id"]): r for r in table.to_pylist()}
-    nan = math.nan
-    out: list[PairResult] = []
-    for i, pair in enumerate(pairs):
-        for k, (name, lam) in enumerate(cfg.runs()):
-            r = rows[(f"run{k}", str(i))]
-            found = r["status"] == "found"
-            out.append(PairResult(
-                pair=pair, planner=name, lambda_=lam, status=r["status"],
-                length_m=r["length_m"] if found else nan,
-                min_clearance_m=r["min_clearance_m"] if found else nan,
-                mean_clearance_m=r["mean_clearance_m"] if found else nan,
-                safe_pct=r["safe_pct"] if found else nan, cost=r["cost"] if found else math.inf,
-                time_ms=r["time_ms"], expansions=r["expansions"],
-            ))  # fmt: skip
-    return tuple(out)
 
 
 def _planners(

@@ -221,12 +221,12 @@ def add_cluster_flags(p: Any) -> None:
                    help="run on a local Dask cluster of N worker processes on 127.0.0.1")  # fmt: skip
 
 
-def cluster_of(args: Any) -> dict[str, Any]:
-    """The ``scheduler``/``workers`` keywords of a bench run (empty: in this process)."""
+def cluster_of(args: Any) -> dict[str, Any] | None:
+    """The ``scheduler``/``workers`` keywords of a bench run on a cluster, or None (here)."""
     if args.workers is not None and args.workers < 1:
         raise UsageError(f"--workers must be a positive integer, got {args.workers}")
     if args.scheduler is None and args.workers is None:
-        return {}
+        return None
     try:
         import distributed  # noqa: F401
     except ImportError:  # pragma: no cover - the extra is part of every install here

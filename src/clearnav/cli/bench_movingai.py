@@ -116,9 +116,15 @@ def run(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     try:
         with memory_policy(args):
+            cluster = cluster_of(args)
+            solve = None
+            if cluster is not None:
+                from clearnav.batch.benches import movingai_on_cluster
+
+                solve = movingai_on_cluster(**cluster)
             report = run_movingai(args.paths, limit=args.limit,
                                   heuristic=resolve(args, SearchParams).heuristic,
-                                  progress=progress, **cluster_of(args))  # fmt: skip
+                                  progress=progress, solve=solve)  # fmt: skip
     finally:
         progress.close()
     wall_s = time.perf_counter() - t0

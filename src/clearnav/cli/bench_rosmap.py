@@ -226,8 +226,13 @@ def run(args: argparse.Namespace) -> int:
     with memory_policy(args):
         grid = read_rosmap(args.map)
         with Progress(f"rosmap {grid.name} queries", "queries", quiet=args.quiet) as progress:
-            report = run_rosmap_bench(grid, config, progress=progress, source=str(args.map),
-                                      **cluster_of(args))  # fmt: skip
+            cluster = cluster_of(args)
+            plan_pairs = None
+            if cluster is not None:
+                from clearnav.batch.benches import rosmap_on_cluster
+
+                plan_pairs = rosmap_on_cluster(str(args.map), **cluster)
+            report = run_rosmap_bench(grid, config, progress=progress, plan_pairs=plan_pairs)
     wall_s = time.perf_counter() - t0
     if args.json:
         print_json(report.as_dict())
