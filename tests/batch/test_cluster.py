@@ -199,3 +199,32 @@ def test_bench_movingai_and_rosmap_run_on_the_cluster_with_the_same_rows(
     there = _cli_json(capsys, [*argv, "--workers", "2"])
     assert _without_times(there["pairs"]) == _without_times(here["pairs"])
     assert len(there["pairs"]) == 24
+
+
+def test_the_batch_command_prints_its_report_and_refuses_bad_input(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from clearnav.cli.main import main
+
+    spec = tmp_path / "spec.yaml"
+    spec.write_text("maps: [scenario:corridor]\n"
+                    "queries: {random: {count: 6, seed: 2, min_distance_m: 2.0}}\n"
+                    "configurations: [{id: a, planner: astar}, {id: c8, lambda: 8}]\n")  # fmt: skip
+    out = tmp_path / "out"
+    report = _cli_json(capsys, ["batch", str(spec), "--out", str(out), "--workers", "1",
+                                "--json", "--quiet", "--plot", str(tmp_path)])  # fmt: skip
+    assert report["rows"] == 12 and report["workers"] == 1 and report["tasks_run"] == 2
+    assert {s["config_id"]: s["solved_pct"] for s in report["summary"]} == {"a": 100.0, "c8": 100.0}
+    assert (tmp_path / "batch_summary.png").stat().st_size > 10_000
+    capsys.readouterr()
+    assert main(["batch", str(spec), "--out", str(out), "--workers", "1", "--quiet"]) == 2
+    assert "already holds a batch run; pass --resume" in capsys.readouterr().err
+    assert main(["batch", str(spec), "--out", str(out), "--resume", "--quiet"]) == 0
+    text = capsys.readouterr().out
+    assert "12 rows" in text and "0 tasks run, 2 already done" in text
+    assert "| corridor | c8 | 6 | 100.0 | 0 |" in text
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("maps: [scenario:corridor]\nqueries: {random: {count: 3}}\n"
+                   "configurations: [{planer: astar}]\n")  # fmt: skip
+    assert main(["batch", str(bad), "--out", str(tmp_path / "o2"), "--quiet"]) == 2
+    assert "configuration 'c0': unknown parameter 'planer'" in capsys.readouterr().err
