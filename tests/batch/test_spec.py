@@ -92,3 +92,17 @@ def test_an_unreadable_or_malformed_file_is_refused(tmp_path: Path) -> None:
     (tmp_path / "list.yaml").write_text("- 1\n")
     with pytest.raises(ParameterError, match=r"must be a mapping"):
         load_spec(tmp_path / "list.yaml")
+
+
+def test_list_values_sweep_every_combination(tmp_path: Path) -> None:
+    spec = spec_of({**BASE, "configurations": [
+        {"id": "clr", "lambda": [2, 8.5], "penalty": ["path", "inflation"]},
+        {"id": "astar", "planner": "astar"}]}, base=tmp_path)  # fmt: skip
+    assert [(c.id, c.params.get("lambda"), c.params.get("penalty")) for c in spec.configurations] == [
+        ("clr-lambda2-penaltypath", 2, "path"), ("clr-lambda2-penaltyinflation", 2, "inflation"),
+        ("clr-lambda8.5-penaltypath", 8.5, "path"),
+        ("clr-lambda8.5-penaltyinflation", 8.5, "inflation"), ("astar", None, None)]  # fmt: skip
+    with pytest.raises(ParameterError, match=r"configuration 'clr-lambda-1'.*lambda"):
+        spec_of({**BASE, "configurations": [{"id": "clr", "lambda": [2, -1]}]}, base=tmp_path)
+    with pytest.raises(ParameterError, match=r"lambda lists no value to sweep"):
+        spec_of({**BASE, "configurations": [{"id": "clr", "lambda": []}]}, base=tmp_path)

@@ -14,6 +14,7 @@ A spec is a YAML mapping::
     configurations:                # parameter sets in the schema's public names
       - {id: astar, planner: astar, robot_radius: 0, safety_margin: 0}
       - {id: clr-8, planner: clearance-astar, lambda: 8}
+      - {id: clr, lambda: [2, 8, 32]}   # a list sweeps: clr-lambda2, clr-lambda8, ...
     chunk_size: 256                # queries per task (default 256)
     paths: false                   # also store every path (two list columns)
 
@@ -279,17 +280,45 @@ def _configurations(raw: Any, name: str) -> tuple[Configuration, ...]:
         if unknown:
             raise ParameterError(f"{name}: configuration {cid!r}: unknown parameter "
                                  f"{', '.join(map(repr, unknown))}")  # fmt: skip
-        config = Configuration(cid, values)
-        search, *_ = config.groups()  # every value checked now, not on a worker
-        if search.compat is not None:
-            raise ParameterError(f"{name}: configuration {cid!r}: compat is not supported "
-                                 "in batch runs (use bench paper)")  # fmt: skip
-        out.append(config)
+        for config in _sweep(cid, values, name):
+            search, *_ = config.groups()  # every value checked now, not on a worker
+            if search.compat is not None:
+                raise ParameterError(f"{name}: configuration {config.id!r}: compat is not "
+                                     "supported in batch runs (use bench paper)")  # fmt: skip
+            out.append(config)
     ids = [c.id for c in out]
     dup = sorted({i for i in ids if ids.count(i) > 1})
     if dup:
         raise ParameterError(f"{name}: configuration ids must be unique, {dup} repeat")
     return tuple(out)
+
+
+def _sweep(cid: str, values: Mapping[str, Any], name: str) -> list[Configuration]:
+    """A configuration whose values include lists is a sweep: one per combination.
+
+    ``{id: clr, lambda: [2, 8], penalty: [path, inflation]}`` gives ``clr-lambda2-penaltypath``
+    and the three others (no schema parameter takes a list itself).
+    """
+    swept = [(k, v) for k, v in values.items() if isinstance(v, list)]
+    if not swept:
+        return [Configuration(cid, dict(values))]
+    for k, v in swept:
+        if not v:
+            raise ParameterError(f"{name}: configuration {cid!r}: {k} lists no value to sweep")
+    out = [Configuration(cid, {k: v for k, v in values.items() if not isinstance(v, list)})]
+    for k, options in swept:
+        out = [Configuration(f"{c.id}-{k}{_id_part(o)}", {**c.params, k: o})
+               for c in out for o in options]  # fmt: skip
+    for c in out:
+        if not _ID.match(c.id):
+            raise ParameterError(f"{name}: swept configuration id {c.id!r} must be 1-64 letters, "
+                                 "digits, '.', '_' or '-'; shorten the id or the values")  # fmt: skip
+    return out
+
+
+def _id_part(value: Any) -> str:
+    text = f"{value:g}" if isinstance(value, float) else str(value)
+    return re.sub(r"[^A-Za-z0-9._-]", "_", text)
 
 
 def _map_id(source: str, taken: set[str]) -> str:
