@@ -2,7 +2,7 @@
 
 Run::
 
-    .venv/bin/python benchmarks/bench_batch.py [--pairs 600] [--chunk 50]
+    .venv/bin/python benchmarks/bench_batch.py [--pairs 600] [--chunk 50] [--rounds 3]
 
 The workload: seeded random pairs (0.2 m robot, 3 m apart) on the shared ROS
 maps (the built-in clearance scenarios when the data is absent), planned with A*
@@ -17,13 +17,15 @@ Three ways, each writing its own Parquet partitions:
 
 Reported: queries per second while planning (cluster start-up and the workers'
 kernel loading apart, both reported), the 2-worker speed-up over the in-process
-loop (target ≥ 1.7×) and the 1-worker overhead per query over it (target ≤ 10 %).
-Every run's rows must agree (same statuses and lengths).
+loop (target ≥ 1.7×) and the 1-worker overhead per query over it (target ≤ 10 %),
+each the median over ``--rounds`` rounds of the three runs in turn. Every run's
+rows must agree (same statuses and lengths).
 """
 
 from __future__ import annotations
 
 import argparse
+import statistics
 import tempfile
 import time
 from pathlib import Path
@@ -50,7 +52,9 @@ def _spec(pairs: int, chunk: int, base: Path) -> Any:
 
 
 def _in_process(spec: Any, out: Path) -> float:
+    batch_worker.warm_worker()  # as each worker does before its first task
     batch_worker._cache.clear()
+    batch_worker._grids.clear()
     batch_worker._pairs.clear()
     t0 = time.perf_counter()
     for task in spec.tasks():
@@ -65,40 +69,58 @@ def _rows(out: Path) -> list[tuple[Any, ...]]:
     return sorted(zip(*cols, strict=True))
 
 
-def run(pairs: int = 600, chunk: int = 50) -> dict[str, Any]:
-    """The three runs of the same spec; returns their figures and the checks."""
+def run(pairs: int = 600, chunk: int = 50, rounds: int = 3) -> dict[str, Any]:
+    """The three runs of the same spec, ``rounds`` times in turn; figures and the checks.
+
+    The machine is shared and its speed drifts by tens of percent over a minute, so
+    each round runs all three one after another and the ratios are medians of the
+    per-round ratios (their spread is reported).
+    """
     warm_up()
+    per_round: list[dict[str, Any]] = []
+    same = True
     with tempfile.TemporaryDirectory(prefix="clearnav-bench-batch-") as tmp:
         base = Path(tmp)
         spec = _spec(pairs, chunk, base)
         queries = spec.total_queries
-        loop_s = _in_process(spec, base / "loop")
-        runs: dict[str, Any] = {}
-        for n in (1, 2):
-            t0 = time.perf_counter()
-            report = run_batch(spec, base / f"dask{n}", workers=n, timeout_s=1800)
-            runs[f"dask_{n}"] = {
-                "workers": n, "total_s": time.perf_counter() - t0, "warmup_s": report.warmup_s,
-                "compute_s": report.compute_s, "queries_per_s": queries / report.compute_s,
-                "startup_s": report.wall_s - report.compute_s - report.warmup_s,
-            }  # fmt: skip
-        same = _rows(base / "loop") == _rows(base / "dask1") == _rows(base / "dask2")
-    loop_qps = queries / loop_s
-    speedup = runs["dask_2"]["queries_per_s"] / loop_qps
-    overhead = runs["dask_1"]["compute_s"] / loop_s - 1.0
+        for k in range(rounds):
+            loop_s = _in_process(spec, base / f"loop{k}")
+            got: dict[str, Any] = {"loop_s": loop_s}
+            for n in (1, 2):
+                t0 = time.perf_counter()
+                report = run_batch(spec, base / f"dask{n}-{k}", workers=n, timeout_s=1800)
+                got[f"dask_{n}"] = {
+                    "compute_s": report.compute_s, "warmup_s": report.warmup_s,
+                    "startup_s": report.wall_s - report.compute_s - report.warmup_s,
+                    "total_s": time.perf_counter() - t0,
+                }  # fmt: skip
+            same = same and (_rows(base / f"loop{k}") == _rows(base / f"dask1-{k}")
+                             == _rows(base / f"dask2-{k}"))  # fmt: skip
+            got["speedup_2_workers"] = loop_s / got["dask_2"]["compute_s"]
+            got["overhead_1_worker"] = got["dask_1"]["compute_s"] / loop_s - 1.0
+            per_round.append(got)
+    speedups = [r["speedup_2_workers"] for r in per_round]
+    overheads = [r["overhead_1_worker"] for r in per_round]
+    speedup, overhead = statistics.median(speedups), statistics.median(overheads)
+    loop_qps = queries / statistics.median(r["loop_s"] for r in per_round)
     checks = [
-        Check(target="batch: 2 workers / in-process loop, queries per second", unit="x",
-              op=">=", value=speedup, threshold=1.7),
-        Check(target="batch: 1 worker's time per query over the in-process loop's", unit="",
-              op="<=", value=overhead, threshold=0.10),
+        Check(target="batch: 2 workers / in-process loop, queries per second (median of "
+              f"{rounds} rounds)", unit="x", op=">=", value=speedup, threshold=1.7),
+        Check(target="batch: 1 worker's time per query over the in-process loop's (median)",
+              unit="", op="<=", value=overhead, threshold=0.10),
         Check(target="batch: the three runs' rows agree (1 = yes)", unit="", op=">=",
               value=float(same), threshold=1.0),
     ]  # fmt: skip
     return {
         "maps": [m.source for m in spec.maps], "queries": queries, "tasks": len(spec.tasks()),
-        "in_process": {"seconds": loop_s, "queries_per_s": loop_qps}, **runs,
-        "speedup_2_workers": speedup, "overhead_1_worker": overhead,
-        "checks": [c.as_dict() for c in checks],
+        "in_process_queries_per_s": loop_qps,
+        "dask_1_queries_per_s": queries / statistics.median(
+            r["dask_1"]["compute_s"] for r in per_round),
+        "dask_2_queries_per_s": queries / statistics.median(
+            r["dask_2"]["compute_s"] for r in per_round),
+        "speedup_2_workers": speedup, "speedup_range": [min(speedups), max(speedups)],
+        "overhead_1_worker": overhead, "overhead_range": [min(overheads), max(overheads)],
+        "rounds": per_round, "checks": [c.as_dict() for c in checks],
     }  # fmt: skip
 
 
@@ -106,8 +128,9 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--pairs", type=int, default=600)
     parser.add_argument("--chunk", type=int, default=50)
+    parser.add_argument("--rounds", type=int, default=3)
     args = parser.parse_args()
-    print_report("batch throughput", run(args.pairs, args.chunk))
+    print_report("batch throughput", run(args.pairs, args.chunk, args.rounds))
 
 
 if __name__ == "__main__":

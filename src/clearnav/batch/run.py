@@ -118,10 +118,13 @@ def _connect(scheduler: str | None, workers: int) -> tuple[Any, Any]:
     # The distance transforms run numba threads, as many as cores by default: with
     # several workers on one machine that oversubscribes it, so each worker gets
     # its share of the cores.
+    # The workers' statistical profiler (a stack sample every 10 ms, under the GIL)
+    # is off: a batch run is watched by its progress, not by flame graphs.
     threads = max(1, (os.cpu_count() or 1) // workers)
+    env = {"NUMBA_NUM_THREADS": str(threads), "DASK_DISTRIBUTED__WORKER__PROFILE__ENABLED": "False"}
     cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                            host="127.0.0.1", dashboard_address="127.0.0.1:0",
-                           silence_logs=40, env={"NUMBA_NUM_THREADS": str(threads)})  # fmt: skip
+                           silence_logs=40, env=env)  # fmt: skip
     return cluster, Client(cluster)
 
 

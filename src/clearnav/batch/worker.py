@@ -197,16 +197,39 @@ def _rows(task: Task) -> list[dict[str, Any]]:
 
 
 def warm_worker() -> float:
-    """Load every kernel a task runs (numba's on-disk cache, or compile once); seconds."""
-    import numpy as np
+    """Load everything a task runs before the first one; seconds.
 
-    from clearnav.grid.navmap import NavigationMap
+    A tiny task end to end, in memory: a navigation map, random pairs, A* (twice,
+    so its jump table is built) and Clearance A*, the path metrics and a Parquet
+    table. Each numba kernel is then loaded from its on-disk cache (or compiled
+    once into it), and pyarrow is imported, before any task is timed.
+    """
+    import io
+
+    import numpy as np
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    from clearnav.bench.pairs import sample_pairs
+    from clearnav.grid.navmap import ClearanceParams, NavigationMap
     from clearnav.grid.occupancy import OccupancyGrid
-    from clearnav.planning import warm_up
+    from clearnav.planning import GridPlanner, warm_up
+    from clearnav.planning.metrics import path_metrics
 
     t0 = time.perf_counter()
-    NavigationMap.build(OccupancyGrid(np.eye(3, dtype=bool)))
     warm_up()
+    occ = np.zeros((24, 32), dtype=bool)
+    occ[4:20, 16] = True
+    nav = NavigationMap.build(OccupancyGrid(occ, resolution_m=0.1), ClearanceParams(),
+                              robot_radius_m=0.1)  # fmt: skip
+    pairs = sample_pairs(nav, count=2, seed=0, min_distance_m=0.5)
+    for name in ("astar", "clearance-astar"):
+        planner = GridPlanner(nav, name, cache_goal=False)
+        for p in (*pairs, *pairs):
+            r = planner.plan(p.start, p.goal)
+            if r.found:
+                path_metrics(r.path_cells, nav, safe_margin_m=0.3)
+    pq.write_table(pa.table({"x": [1]}), io.BytesIO())
     return time.perf_counter() - t0
 
 
