@@ -228,3 +228,49 @@ def test_the_batch_command_prints_its_report_and_refuses_bad_input(
                    "configurations: [{planer: astar}]\n")  # fmt: skip
     assert main(["batch", str(bad), "--out", str(tmp_path / "o2"), "--quiet"]) == 2
     assert "configuration 'c0': unknown parameter 'planer'" in capsys.readouterr().err
+
+
+def test_a_run_connects_to_an_existing_scheduler_and_its_workers(tmp_path: Path) -> None:
+    import json
+    import subprocess
+    import sys
+    import time
+
+    address_file = tmp_path / "scheduler.json"
+    dask = ["timeout", "180", sys.executable, "-m", "dask"]  # each process has its own limit
+    procs = [subprocess.Popen([*dask, "scheduler", "--host", "127.0.0.1", "--port", "0",
+                               "--dashboard-address", "127.0.0.1:0", "--scheduler-file",
+                               str(address_file)],
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]  # fmt: skip
+    try:
+        deadline = time.monotonic() + 60
+        while not address_file.exists() and time.monotonic() < deadline:
+            time.sleep(0.2)
+        address = json.loads(address_file.read_text())["address"]
+        assert address.startswith("tcp://127.0.0.1:")
+        procs.append(subprocess.Popen([*dask, "worker", address, "--nthreads", "1",
+                                       "--nworkers", "2", "--host", "127.0.0.1",
+                                       "--dashboard-address", "127.0.0.1:0"],
+                                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))  # fmt: skip
+        seen: list[int] = []
+
+        def started(client: Any) -> None:
+            client.wait_for_workers(2, timeout=60)
+
+        spec = spec_of({**RANDOM_SPEC, "queries": {"random": {"count": 20, "seed": 5,
+                                                              "min_distance_m": 2.0}}},
+                       base=tmp_path)  # fmt: skip
+        report = run_batch(spec, tmp_path / "out", scheduler=address, on_start=started,
+                           progress=lambda done, total: seen.append(done), timeout_s=LIMIT_S)  # fmt: skip
+        assert report.scheduler == address and report.rows == spec.total_queries == 80
+        assert seen[-1] == 80
+        _assert_every_row_once(read_rows(tmp_path / "out"), 80)
+    finally:
+        for p in reversed(procs):
+            p.terminate()
+        for p in procs:
+            try:
+                p.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                p.kill()
+                p.wait(timeout=30)
