@@ -103,11 +103,16 @@ def _prepare_out(spec: BatchSpec, out: Path, resume: bool) -> dict[str, Any]:
                                  f"{manifest.get('digest')}, this one {spec.digest}); choose "
                                  "another folder")  # fmt: skip
     out.mkdir(parents=True, exist_ok=True)
-    for stray in (out / "parts").rglob(".*.tmp") if (out / "parts").exists() else ():
-        stray.unlink(missing_ok=True)  # a partition a killed worker did not finish
+    _remove_strays(out)
     manifest = {"digest": spec.digest, "tasks": len(spec.tasks()), "done": []}
     _write_json(path, manifest)
     return manifest
+
+
+def _remove_strays(out: Path) -> None:
+    """Delete the temporary files of partitions that killed workers did not finish."""
+    for stray in (out / "parts").rglob(".*.tmp") if (out / "parts").exists() else ():
+        stray.unlink(missing_ok=True)
 
 
 def _connect(scheduler: str | None, workers: int) -> tuple[Any, Any]:
@@ -225,6 +230,7 @@ def run_batch(
         client.close()
         if cluster is not None:
             cluster.close()
+    _remove_strays(out_dir)  # every task is done: nothing is writing any more
     wall = time.perf_counter() - started
     rows = read_rows(out_dir)
     ran = sum(t.size for t in todo)

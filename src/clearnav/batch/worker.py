@@ -5,8 +5,9 @@ A worker keeps the maps, navigation maps and planners of its recent tasks
 its clearance computed once per worker, not per task; the numba kernels compile
 once per process and are then loaded from their on-disk cache. A partition is
 written under a temporary name and renamed into place (atomic on one file
-system), so a killed worker leaves no half file, and a task run twice (its
-worker died after writing) writes the same rows to the same name.
+system), so a killed worker leaves no half partition (the client removes the
+temporary file it was writing), and a task run twice (its worker died after
+writing) writes the same rows to the same name.
 """
 
 from __future__ import annotations
