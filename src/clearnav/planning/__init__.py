@@ -7,6 +7,7 @@ CLI name (what each planner takes); :func:`plan` runs any of them from the
 parameter objects :class:`SearchParams` and :class:`PenaltyParams`.
 """
 
+from clearnav.planning.escape import Escape, escape_cell
 from clearnav.planning.heuristics import (
     CONNECTIVITIES,
     HEURISTICS,
@@ -56,6 +57,7 @@ __all__ = [
     "PLANNER_NAMES",
     "SMOOTH_MODES",
     "Connectivity",
+    "Escape",
     "GridPlanner",
     "HeuristicName",
     "MapUpdate",
@@ -77,6 +79,7 @@ __all__ = [
     "clearance_astar",
     "default_heuristic",
     "dijkstra",
+    "escape_cell",
     "greedy_best_first",
     "is_admissible",
     "path_metrics",

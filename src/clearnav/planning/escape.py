@@ -1,0 +1,125 @@
+"""Start and goal escape: the nearest cell where the robot fits, for an endpoint that does not.
+
+A robot that drifted into its own clearance floor (Nav2's inflation) is still
+there and must be able to leave; a goal clicked a little too close to a wall
+means the place next to it. :func:`escape_cell` finds the nearest passable cell
+(straight-line distance between cell centres, metres) within a bound that the
+robot can reach from the endpoint through free cells (axis steps, no obstacle
+crossed, inside the bound's square around the endpoint), and says why and how far
+it moved. An occupied endpoint is not escaped:
+the robot cannot be inside an obstacle, so that stays an error.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from clearnav import _validate
+from clearnav.errors import CellBlockedError, InsufficientClearanceError, OutOfBoundsError
+from clearnav.grid.components import label_components
+from clearnav.grid.navmap import NavigationMap
+from clearnav.planning._prepare import as_cell
+
+__all__ = ["Escape", "escape_cell"]
+
+
+@dataclass(frozen=True)
+class Escape:
+    """Where an endpoint ends up.
+
+    Attributes
+    ----------
+    cell : (int, int)
+        The cell to plan from (or to): the endpoint itself when it was passable.
+    original : (int, int)
+        The endpoint asked for.
+    moved_m : float
+        Distance between the two cell centres, metres (0 when not moved).
+    reason : str
+        Why it moved (the floor it was below), empty when it did not.
+    """
+
+    cell: tuple[int, int]
+    original: tuple[int, int]
+    moved_m: float
+    reason: str
+
+    @property
+    def moved(self) -> bool:
+        """Whether the endpoint was moved."""
+        return self.cell != self.original
+
+
+def escape_cell(
+    nav: NavigationMap, cell: object, max_distance_m: float, *, name: str = "start"
+) -> Escape:
+    """The nearest cell the robot fits in, reachable from ``cell`` through free cells.
+
+    Parameters
+    ----------
+    nav : NavigationMap
+        The world and the robot's floor.
+    cell : (int, int)
+        The endpoint ``(x, y)``.
+    max_distance_m : float
+        The farthest it may move, metres (>= 0, finite), between cell centres.
+    name : str
+        ``"start"`` or ``"goal"``, for the messages.
+
+    Returns
+    -------
+    Escape
+        The endpoint itself when it is passable; else the passable cell nearest to
+        it (ties: the lowest ``y``, then ``x``) among those reachable from it by
+        axis steps through free cells, with the distance and the reason.
+
+    Raises
+    ------
+    ParameterError
+        ``cell`` is not an ``(x, y)`` pair of integers, or ``max_distance_m`` is
+        negative or not finite.
+    OutOfBoundsError
+        ``cell`` lies outside the map.
+    CellBlockedError
+        ``cell`` is occupied (or unknown where unknown cells are obstacles).
+    InsufficientClearanceError
+        ``cell`` is below the floor and no cell within ``max_distance_m`` is both
+        passable and reachable; the message says so and names the bound.
+    """
+    x, y = as_cell(name, cell)
+    bound_m = _validate.non_negative("max_distance_m", max_distance_m)
+    grid = nav.grid
+    if not grid.contains_cell(x, y):
+        raise OutOfBoundsError(f"{name} cell ({x}, {y}) is outside the {grid.width}x{grid.height} "
+                               "map")  # fmt: skip
+    if nav.blocked[y, x]:
+        raise CellBlockedError(f"{name} cell ({x}, {y}) is an obstacle: it cannot be escaped")
+    distance = nav.floor_distance
+    if nav.min_clearance_cells <= 0.0 or distance[y, x] >= nav.min_clearance_cells:
+        return Escape((x, y), (x, y), 0.0, "")
+    res = grid.resolution_m
+    r = math.floor(bound_m / res + 1e-9)
+    y0, y1 = max(0, y - r), min(grid.height, y + r + 1)
+    x0, x1 = max(0, x - r), min(grid.width, x + r + 1)
+    free = ~nav.blocked[y0:y1, x0:x1]
+    labels, _ = label_components(free)
+    reachable = labels == labels[y - y0, x - x0]
+    fits = reachable & (distance[y0:y1, x0:x1] >= nav.min_clearance_cells)
+    ys, xs = np.nonzero(fits)
+    d_cells = np.hypot(xs + x0 - x, ys + y0 - y)
+    near = d_cells * res <= bound_m + 1e-9
+    why = (f"{name} cell ({x}, {y}) has clearance {distance[y, x] * res:.3g} m to the nearest "
+           f"obstacle, below the robot's floor of {nav.min_clearance_cells * res:.3g} m")  # fmt: skip
+    if not np.any(near):
+        raise InsufficientClearanceError(
+            f"{why}, and no cell within {bound_m:g} m where the robot fits can be reached from "
+            "it through free cells"
+        )
+    ys, xs, d_cells = ys[near], xs[near], d_cells[near]
+    best = int(np.lexsort((xs, ys, d_cells))[0])
+    to = (int(xs[best] + x0), int(ys[best] + y0))
+    moved = float(d_cells[best] * res)
+    return Escape(to, (x, y), moved, f"{why}; moved {moved:.3g} m to ({to[0]}, {to[1]})")
