@@ -344,41 +344,32 @@ def run_movingai(
     ([(0, True)], 1)
     """
     suites = load_suites(paths, limit=limit)
+    return _report_of(suites, (solve or _solve_here)(suites, heuristic, progress))
+
+
+def _solve_here(
+    suites: Sequence[ScenSuite], heuristic: HeuristicName | None,
+    progress: ProgressCallback | None,
+) -> list[list[tuple[bool, float, float, int]]]:  # fmt: skip
+    """Every row planned in this process: (found, length, time_ms, expansions) per row."""
     total = sum(len(s.entries) for s in suites)
-    if solve is not None:
-        return _report_of(suites, solve(suites, heuristic, progress))
     warm_up()
-    all_rows: list[MovingAIRow] = []
-    summaries: list[MovingAIMapSummary] = []
+    out: list[list[tuple[bool, float, float, int]]] = []
+    done = 0
     for suite in suites:
-        rows = []
         # One planner per map: padding and masks are built once, each row times its query.
         # Every row is a search: a goal repeated by consecutive rows must not be answered
         # from the planner's cost-to-go cache.
         planner = GridPlanner(suite.grid, "astar", heuristic=heuristic, cache_goal=False)
+        answers = []
         for entry in suite.entries:
-            result = planner.plan(entry.start, entry.goal)
-            length = result.length_cells if result.found else math.inf
-            tolerance = entry.tolerance()
-            rows.append(
-                MovingAIRow(
-                    scen=suite.scen,
-                    index=entry.index,
-                    start=entry.start,
-                    goal=entry.goal,
-                    optimal=entry.optimal_length,
-                    length=length,
-                    tolerance=tolerance,
-                    ok=result.found and abs(length - entry.optimal_length) <= tolerance,
-                    time_ms=result.time_ms,
-                    expansions=result.expansions,
-                )
-            )
+            r = planner.plan(entry.start, entry.goal)
+            answers.append((r.found, r.length_cells, r.time_ms, r.expansions))
+            done += 1
             if progress is not None:
-                progress(len(all_rows) + len(rows), total)
-        all_rows += rows
-        summaries.append(_summary(suite, rows))
-    return MovingAIReport(rows=tuple(all_rows), maps=tuple(summaries))
+                progress(done, total)
+        out.append(answers)
+    return out
 
 
 def _report_of(
