@@ -99,20 +99,14 @@ class PlannerCache:
         budget-stopped answer is not kept.
         """
         query = (start, goal, search.max_expansions)
-        with self.lease(nav, search, penalty) as planner:
-            entry = self._entry_of(planner)
-            if entry is not None and entry.last == query and entry.result is not None:
+        with self._lease(nav, search, penalty) as entry:
+            if entry.last == query and entry.result is not None:
                 return entry.result
-            result = planner.plan(start, goal, max_expansions=search.max_expansions,
-                                  progress=progress, cancel=cancel)  # fmt: skip
-            if entry is not None:
-                final = result.status in (PlanStatus.FOUND, PlanStatus.NO_PATH)
-                entry.last, entry.result = (query, result) if final else (None, None)
+            result = entry.planner.plan(start, goal, max_expansions=search.max_expansions,
+                                        progress=progress, cancel=cancel)  # fmt: skip
+            final = result.status in (PlanStatus.FOUND, PlanStatus.NO_PATH)
+            entry.last, entry.result = (query, result) if final else (None, None)
             return result
-
-    def _entry_of(self, planner: GridPlanner) -> _Entry | None:
-        with self._lock:
-            return next((e for e in self._entries.values() if e.planner is planner), None)
 
     @contextmanager
     def lease(
@@ -123,6 +117,14 @@ class PlannerCache:
         Raises what :meth:`GridPlanner.from_params` raises (``search.compat`` set,
         an inadmissible heuristic, a map over the memory limit).
         """
+        with self._lease(nav, search, penalty) as entry:
+            yield entry.planner
+
+    @contextmanager
+    def _lease(
+        self, nav: NavigationMap, search: SearchParams, penalty: PenaltyParams
+    ) -> Iterator[_Entry]:
+        """The kept entry, held; or, when it is in use, a planner of the caller's own."""
         key = (id(nav), replace(search, max_expansions=None), penalty)
         with self._lock:
             entry = self._entries.get(key)
@@ -147,9 +149,9 @@ class PlannerCache:
         else:
             self.hits += 1
         if not entry.lock.acquire(blocking=False):
-            yield GridPlanner.from_params(nav, search, penalty, cache_goal=False)
+            yield _Entry(nav, GridPlanner.from_params(nav, search, penalty, cache_goal=False))
             return
         try:
-            yield entry.planner
+            yield entry
         finally:
             entry.lock.release()
