@@ -18,7 +18,6 @@ from __future__ import annotations
 import json
 import math
 import os
-import statistics
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -33,6 +32,9 @@ __all__ = ["BatchReport", "GroupSummary", "read_rows", "run_batch"]
 
 MANIFEST = "manifest.json"
 MANIFEST_EVERY_S = 1.0
+# What the summary reads back (never the path columns).
+SUMMARY_COLUMNS = ["map", "config_id", "status", "length_m", "min_clearance_m",
+                   "mean_clearance_m", "time_ms"]  # fmt: skip
 # A task whose worker died is run again by the scheduler up to this many times.
 RETRIES = 3
 
@@ -232,7 +234,7 @@ def run_batch(
             cluster.close()
     _remove_strays(out_dir)  # every task is done: nothing is writing any more
     wall = time.perf_counter() - started
-    rows = read_rows(out_dir)
+    rows = read_rows(out_dir, columns=SUMMARY_COLUMNS)
     ran = sum(t.size for t in todo)
     compute = t_done - t_submit
     return BatchReport(
@@ -243,41 +245,60 @@ def run_batch(
     )  # fmt: skip
 
 
-def read_rows(out: str | os.PathLike[str]) -> Any:
-    """Every row of a run's partitions, as one pyarrow Table (partition columns dropped)."""
+def read_rows(out: str | os.PathLike[str], columns: list[str] | None = None) -> Any:
+    """Every row of a run's partitions, as one pyarrow Table (``columns``: only those)."""
     import pyarrow as pa
     import pyarrow.parquet as pq
 
     files = sorted((Path(out) / "parts").rglob("part-*.parquet"))
     if not files:
         return pa.table({})
-    return pa.concat_tables([pq.read_table(f) for f in files])
+    return pa.concat_tables([pq.read_table(f, columns=columns) for f in files])
 
 
 def summarise(rows: Any) -> tuple[GroupSummary, ...]:
-    """Per map and configuration: solved %, errors, mean length and clearances, median time."""
+    """Per map and configuration: solved %, errors, mean length and clearances, median time.
+
+    Computed in pyarrow and numpy (a run can hold millions of rows), groups in the
+    order of their first row.
+    """
+    import numpy as np
+    import pyarrow as pa
+    import pyarrow.compute as pc
+
     if rows.num_rows == 0:
         return ()
-    cols = {c: rows.column(c).to_pylist() for c in
-            ("map", "config_id", "status", "length_m", "min_clearance_m", "mean_clearance_m",
-             "time_ms")}  # fmt: skip
-    groups: dict[tuple[str, str], list[int]] = {}
-    for i, key in enumerate(zip(cols["map"], cols["config_id"], strict=True)):
-        groups.setdefault(key, []).append(i)
-
-    def mean(name: str, idx: list[int]) -> float:
-        vals = [cols[name][i] for i in idx if cols["status"][i] == "found"]
-        return statistics.fmean(vals) if vals else math.nan
-
+    found = pc.equal(rows.column("status"), "found")
+    table = pa.table({
+        "map": rows.column("map"), "config_id": rows.column("config_id"),
+        "row": pa.array(np.arange(rows.num_rows)),
+        "found": pc.cast(found, pa.int64()),
+        "error": pc.cast(pc.is_in(rows.column("status"),
+                                  value_set=pa.array(["map_error", "invalid_query"])), pa.int64()),
+        **{c: pc.if_else(found, rows.column(c), None)
+           for c in ("length_m", "min_clearance_m", "mean_clearance_m")},
+        "time_ms": rows.column("time_ms"),
+    })  # fmt: skip
+    g = table.group_by(["map", "config_id"], use_threads=False).aggregate([
+        ("row", "min"), ("row", "count"), ("found", "sum"), ("error", "sum"),
+        ("length_m", "mean"), ("min_clearance_m", "mean"), ("mean_clearance_m", "mean"),
+        ("time_ms", "list"),
+    ]).sort_by("row_min")  # fmt: skip
     out = []
-    for (m, c), idx in groups.items():
-        found = [i for i in idx if cols["status"][i] == "found"]
-        times = [cols["time_ms"][i] for i in idx if not math.isnan(cols["time_ms"][i] or math.nan)]
+    for r, times in zip(g.drop_columns(["time_ms_list"]).to_pylist(),
+                        g.column("time_ms_list").to_pylist(), strict=True):  # fmt: skip
+        t = np.asarray(times, dtype=np.float64)
+        t = t[~np.isnan(t)]
         out.append(GroupSummary(
-            map=m, config_id=c, queries=len(idx), solved_pct=100.0 * len(found) / len(idx),
-            errors=sum(1 for i in idx if cols["status"][i] in ("map_error", "invalid_query")),
-            mean_length_m=mean("length_m", idx), mean_min_clearance_m=mean("min_clearance_m", idx),
-            mean_clearance_m=mean("mean_clearance_m", idx),
-            median_time_ms=statistics.median(times) if times else math.nan,
+            map=r["map"], config_id=r["config_id"], queries=r["row_count"],
+            solved_pct=100.0 * r["found_sum"] / r["row_count"], errors=r["error_sum"],
+            mean_length_m=_nan(r["length_m_mean"]),
+            mean_min_clearance_m=_nan(r["min_clearance_m_mean"]),
+            mean_clearance_m=_nan(r["mean_clearance_m_mean"]),
+            median_time_ms=float(np.median(t)) if t.size else math.nan,
         ))  # fmt: skip
     return tuple(out)
+
+
+def _nan(value: float | None) -> float:
+    return math.nan if value is None else float(value)
