@@ -321,6 +321,19 @@ def _id_part(value: Any) -> str:
     return re.sub(r"[^A-Za-z0-9._-]", "_", text)
 
 
+def _resolve(item: str, base: Path) -> Path:
+    """``item`` as a path, relative to the spec's folder unless absolute."""
+    return Path(item) if Path(item).is_absolute() else base / item
+
+
+def _expand(item: str, base: Path) -> list[Path]:
+    """The files a glob names (sorted), or the one path a plain entry names."""
+    path = _resolve(item, base)
+    if any(ch in item for ch in "*?["):
+        return sorted(Path(f) for f in glob.glob(str(path)))
+    return [path]
+
+
 def _map_id(source: str, taken: set[str]) -> str:
     stem = source.removeprefix("scenario:") if source.startswith("scenario:") else Path(source).stem
     base = re.sub(r"[^A-Za-z0-9._-]", "_", stem)[:48] or "map"
@@ -347,13 +360,11 @@ def _maps(raw: Any, base: Path, name: str) -> list[MapRef]:
                                      f"{', '.join(sorted(scenarios))}")  # fmt: skip
             sources.append(item)
             continue
-        path = Path(item) if Path(item).is_absolute() else base / item
+        path = _resolve(item, base)
         if path.is_dir():
             found = sorted(str(f) for f in path.iterdir() if f.suffix.lower() in MAP_SUFFIXES)
-        elif any(ch in item for ch in "*?["):
-            found = sorted(glob.glob(str(path)))
         else:
-            found = [str(path)]  # a missing file is the worker's error row
+            found = [str(f) for f in _expand(item, base)]  # a missing file: the worker's row
         if not found:
             raise ParameterError(f"{name}: map entry {item!r} matches no file")
         sources.extend(found)
@@ -379,9 +390,7 @@ def _scen_queries(
         if not isinstance(items, Sequence) or not items:
             raise ParameterError(f"{name}: queries scen must be auto or a list of .scen files")
         for item in items:
-            path = Path(item) if Path(item).is_absolute() else base / str(item)
-            found = sorted(Path(f) for f in glob.glob(str(path))) if any(
-                ch in str(item) for ch in "*?[") else [path]  # fmt: skip
+            found = _expand(str(item), base)
             if not found:
                 raise ParameterError(f"{name}: scen entry {item!r} matches no file")
             files.extend(found)
@@ -416,7 +425,7 @@ def _file_queries(
     import pyarrow.csv as pacsv
     import pyarrow.parquet as pq
 
-    path = Path(str(value)) if Path(str(value)).is_absolute() else base / str(value)
+    path = _resolve(str(value), base)
     try:
         table = pq.read_table(path) if path.suffix == ".parquet" else pacsv.read_csv(path)
     except (OSError, ValueError) as exc:
