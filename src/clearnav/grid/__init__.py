@@ -2,7 +2,8 @@
 
 :class:`NavigationMap` is the world as the robot sees it (blocked cells, both
 clearance maps, the robot's clearance floor), built once and shared by planners,
-controllers, the simulator and the benchmarks.
+controllers, the simulator and the benchmarks. :class:`Zones` are keep-out and
+speed zones in the map frame (:func:`keepout_mask`, :func:`speed_limit_map`).
 """
 
 from clearnav.grid.clearance import (
@@ -24,6 +25,18 @@ from clearnav.grid.navmap import (
     navigation_map,
 )
 from clearnav.grid.occupancy import UNKNOWN_POLICIES, OccupancyGrid, UnknownPolicy
+from clearnav.grid.zones import (
+    KeepoutZone,
+    Polygon,
+    SpeedZone,
+    ZoneMask,
+    Zones,
+    keepout_mask,
+    path_enters_keepout,
+    segment_enters_polygon,
+    speed_cap_at,
+    speed_limit_map,
+)
 
 __all__ = [
     "BORDER_POLICIES",
@@ -33,15 +46,25 @@ __all__ = [
     "ClearanceField",
     "ClearanceMap",
     "ClearanceParams",
+    "KeepoutZone",
     "MeasureTo",
     "Metric",
     "NavigationMap",
     "OccupancyGrid",
+    "Polygon",
+    "SpeedZone",
     "UnknownPolicy",
+    "ZoneMask",
+    "Zones",
     "clearance_map",
     "d_min_from_radius",
     "edge_clearance_map",
     "euclidean_distance_transform",
+    "keepout_mask",
     "label_components",
     "navigation_map",
+    "path_enters_keepout",
+    "segment_enters_polygon",
+    "speed_cap_at",
+    "speed_limit_map",
 ]

@@ -8,6 +8,8 @@
 * Plain images and arrays: :func:`read_image_map`, :func:`read_npy_map`,
   :func:`write_npy_map`.
 * The paper's scenarios: :func:`get_scenario`, :func:`scenario_names`.
+* Keep-out and speed zones (YAML, GeoJSON, Nav2 costmap-filter masks):
+  :func:`load_zones`, :func:`read_costmap_filter`, :func:`read_filter_info`.
 
 Only :mod:`clearnav.maps.rosmap` flips image rows (image row 0 is the top of the
 map, cell row ``y = 0`` the bottom); MovingAI files and ``.npy`` arrays are read as
@@ -41,11 +43,20 @@ from clearnav.maps.scenarios import (
     get_scenario,
     scenario_names,
 )
+from clearnav.maps.zones import (
+    FILTER_TYPES,
+    CostmapFilterInfo,
+    load_zones,
+    read_costmap_filter,
+    read_filter_info,
+)
 
 __all__ = [
     "CLEARANCE_SCENARIOS",
+    "FILTER_TYPES",
     "MAP_MODES",
     "PAPER_SCENARIOS",
+    "CostmapFilterInfo",
     "MapMode",
     "RosMapMetadata",
     "Scenario",
@@ -54,6 +65,9 @@ __all__ = [
     "find_map_for_scen",
     "get_scenario",
     "load_map",
+    "load_zones",
+    "read_costmap_filter",
+    "read_filter_info",
     "read_image_map",
     "read_movingai_map",
     "read_npy_map",
