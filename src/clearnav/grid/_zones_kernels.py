@@ -53,60 +53,53 @@ def _snap(v: float) -> float:
 
 
 @njit(cache=True, nogil=True)
-def _columns_of_segment(
-    x0: float, y0: float, x1: float, y1: float, out: NDArray[np.bool_], check: bool
-) -> bool:
-    """Mark (or, with ``check``, look for a True among) the cells whose open square
-    the closed segment meets; the window is ``out``'s shape. True when ``check`` finds one."""
+def _column_range(x0: float, x1: float, w: int) -> tuple[int, int]:
+    """Columns whose open span meets the segment's x-range ``[x0, x1]`` (``x0 <= x1``)."""
+    if x0 == x1:
+        if x0 == math.floor(x0):
+            return 0, -1  # on a column line: touches squares' sides only
+        i = math.floor(x0)
+        return max(i, 0), min(i, w - 1)
+    return max(math.floor(x0), 0), min(math.ceil(x1) - 1, w - 1)
+
+
+@njit(cache=True, nogil=True)
+def _row_span(x0: float, y0: float, x1: float, y1: float, i: int, h: int) -> tuple[int, int]:
+    """Rows of column ``i`` whose open square the closed segment meets (``x0 <= x1``)."""
+    if x0 == x1:
+        lo = min(y0, y1)
+        hi = max(y0, y1)
+        if lo == hi:
+            return 0, -1  # a point meets no open square unless inside one (caller's job)
+        ja = math.floor(lo)
+        jb = math.ceil(hi) - 1
+    elif y0 == y1:
+        if y0 == math.floor(y0):
+            return 0, -1  # on a row line
+        ja = math.floor(y0)
+        jb = ja
+    else:
+        slope = (y1 - y0) / (x1 - x0)
+        xl = max(x0, float(i))
+        xr = min(x1, float(i + 1))
+        ya = y0 if xl == x0 else _snap(y0 + (xl - x0) * slope)
+        yb = y1 if xr == x1 else _snap(y0 + (xr - x0) * slope)
+        ja = math.floor(min(ya, yb))
+        jb = math.ceil(max(ya, yb)) - 1
+    return max(ja, 0), min(jb, h - 1)
+
+
+@njit(cache=True, nogil=True)
+def _mark_segment(x0: float, y0: float, x1: float, y1: float, out: NDArray[np.bool_]) -> None:
+    """Mark the cells of ``out`` whose open square the closed segment meets."""
     h, w = out.shape
     if x0 > x1:
         x0, x1, y0, y1 = x1, x0, y1, y0
-    if x0 == x1:
-        if y0 == y1:
-            return False  # a point meets no open square unless inside one (caller's job)
-        if x0 == math.floor(x0):
-            return False  # on a column line: touches squares' sides only
-        i = math.floor(x0)
-        if i < 0 or i >= w:
-            return False
-        lo = min(y0, y1)
-        hi = max(y0, y1)
-        j0 = max(math.floor(lo), 0)
-        j1 = min(math.ceil(hi) - 1, h - 1)
-        for j in range(j0, j1 + 1):
-            if check:
-                if out[j, i]:
-                    return True
-            else:
-                out[j, i] = True
-        return False
-    i0 = max(math.floor(x0), 0)
-    i1 = min(math.ceil(x1) - 1, w - 1)
-    slope = (y1 - y0) / (x1 - x0)
+    i0, i1 = _column_range(x0, x1, w)
     for i in range(i0, i1 + 1):
-        xl = max(x0, float(i))
-        xr = min(x1, float(i + 1))
-        if y0 == y1:
-            if y0 == math.floor(y0):
-                return False  # on a row line
-            ja = math.floor(y0)
-            jb = ja
-        else:
-            ya = y0 if xl == x0 else _snap(y0 + (xl - x0) * slope)
-            yb = y1 if xr == x1 else _snap(y0 + (xr - x0) * slope)
-            lo = min(ya, yb)
-            hi = max(ya, yb)
-            ja = math.floor(lo)
-            jb = math.ceil(hi) - 1
-        ja = max(ja, 0)
-        jb = min(jb, h - 1)
+        ja, jb = _row_span(x0, y0, x1, y1, i, h)
         for j in range(ja, jb + 1):
-            if check:
-                if out[j, i]:
-                    return True
-            else:
-                out[j, i] = True
-    return False
+            out[j, i] = True
 
 
 @njit(cache=True, nogil=True)
@@ -126,7 +119,7 @@ def mark_polygon(
         e = ring_start[r + 1]
         for k in range(s, e):
             n = k + 1 if k + 1 < e else s
-            _columns_of_segment(xs[k], ys[k], xs[n], ys[n], out, False)
+            _mark_segment(xs[k], ys[k], xs[n], ys[n], out)
     # 2. Cells whose centre is inside (even-odd), row by row.
     ymin = np.inf
     ymax = -np.inf
@@ -179,7 +172,15 @@ def segment_hits_cells(
         i = math.floor(x0)
         j = math.floor(y0)
         return 0 <= i < w and 0 <= j < h and bool(cells[j, i])
-    return _columns_of_segment(x0, y0, x1, y1, cells, True)
+    if x0 > x1:
+        x0, x1, y0, y1 = x1, x0, y1, y0
+    i0, i1 = _column_range(x0, x1, w)
+    for i in range(i0, i1 + 1):
+        ja, jb = _row_span(x0, y0, x1, y1, i, h)
+        for j in range(ja, jb + 1):
+            if cells[j, i]:
+                return True
+    return False
 
 
 @njit(cache=True, nogil=True)

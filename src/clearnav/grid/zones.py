@@ -94,7 +94,10 @@ def _ring(label: str, value: ArrayLike) -> NDArray[np.float64]:
     if len(arr) < 3:
         raise MapError(f"{label} needs at least 3 distinct vertices, got {len(arr)}")
     if _signed_area(arr) == 0.0:
-        raise MapError(f"{label} encloses no area (its vertices are collinear)")
+        raise MapError(
+            f"{label} encloses no area (its vertices are collinear, or it crosses itself and "
+            "its lobes cancel)"
+        )
     out = np.ascontiguousarray(arr)
     out.setflags(write=False)
     return out
@@ -379,7 +382,8 @@ class SpeedZone:
         """
         cap = math.inf if self.max_speed_m_s is None else self.max_speed_m_s
         if self.speed_percent is not None:
-            top = _max_speed(max_speed_m_s, "speed zone " + repr(self.name))
+            what = f"speed zone {self.name!r}" if self.name else "a speed zone"
+            top = _max_speed(max_speed_m_s, what)
             cap = min(cap, self.speed_percent / 100.0 * top)
         return cap
 
