@@ -15,32 +15,46 @@ How it is found, in time linear in the number of cells:
    as a ring of blocked cells when the border is an obstacle.
 2. Every pair of 4-adjacent cells p, q (one free at least; a blocked cell is its
    own nearest obstacle) with nearest obstacle cells a, b is a *discontinuity* of
-   the transform when
+   the transform when ``|a - b|^2 > 2`` (a and b are not neighbours along one wall:
+   a straight wall moves the feature by 1, a 45-degree staircase by sqrt(2)) and
+   a and b are on *opposite sides* or on *separate walls*:
 
-   - ``|a - b|^2 > 2``: a and b are not neighbours along one wall (a straight wall
-     moves the feature by 1, a 45-degree staircase by sqrt(2)); and
-   - the angle a-m-b at the pair's midpoint m is obtuse, ``(a - m) . (b - m) < 0``:
-     the two points lie on *opposite* sides of the pair.
+   - opposite: the angle a-m-b at the pair's midpoint m is wider than
+     :data:`OPPOSITE_DEG` (100 degrees);
+   - separate: a and b are not joined by blocked cells within two cells of their
+     bounding box (or are more than 12 cells apart on an axis).
 
    The bisector of a and b then passes between p and q, and Hesselink and
    Roerdink's integer-medial-axis rule marks the free cell(s) nearer it: p when
    ``(a - b) . (a + b - p - q) >= 0``, q when it is <= 0.
 
-Why the obtuse angle: a digitized slanted wall is a staircase whose exposed cells
-are up to a few cells apart (sqrt(5) for a slope of 1/2), so a plain "features
-far apart" rule grows a spur out of every step; seen from a spur's cells those
-steps subtend an angle that shrinks as 1/distance and is at most 90 degrees from
-1.6 cells on, so no spur is marked. Between two walls the angle is near 180
-degrees, at a T-junction's centre about 106, at a concave room corner just over
-90 (its bisector is kept: it is part of the medial axis, a dead end that
-:mod:`clearnav.grid.passages` does not report). The axis is one or two cells
-wide (two where a passage's middle falls between two rows of cells), connected
-along every corridor; sharper cuts (a 100- or 120-degree angle) break it at
-junctions, milder ones (60 degrees) grow branches into every blunt corner.
+Why this rule: a digitized slanted wall is a staircase whose exposed cells are a
+few cells apart (sqrt(5) for a slope of 1/2), so a plain "features far apart" rule
+grows a spur out of every step. Seen from a spur's cells two steps of one wall
+subtend an angle that shrinks as 1/distance (at most 90 degrees from 1.6 cells
+out), and the steps are joined by the wall's own cells: neither test passes, so
+no spur is marked (a plain obtuse-angle rule alone still grows a few). Between two walls the angle is near 180 degrees. Past a
+doorway, the bisector of its two jambs (which meets the rooms' axes) sees them at
+an acute angle, but they are joined only the long way round: the second test
+keeps it, so the axis runs through every door and on into the rooms. A concave
+corner of one wall with an inner angle alpha is seen at 180 - alpha degrees along
+its bisector: a right-angled room corner (90, on the edge of an obtuse-angle rule,
+which would draw it dotted) keeps only a stub of a few cells, a sharp wedge (alpha
+< 80 degrees) keeps its bisector; these are dead ends, which
+:mod:`clearnav.grid.passages` does not report. Where two walls meet only far away
+(a T or X junction, the jambs of a door) the second test decides, so junctions stay
+joined. The axis is one or two cells wide (two where a passage's middle falls
+between two rows of cells) and connected along corridors, through doors and at
+junctions, like the generalized Voronoi diagram of the obstacles.
+
+Cost: the feature transform and the marking are linear in the cells; the join test
+floods at most (12 + 5)^2 cells, and runs only on the few pairs that pass the
+first test but see their obstacle points at an acute angle.
 """
 
 from __future__ import annotations
 
+import math
 import weakref
 from dataclasses import dataclass
 
@@ -54,8 +68,10 @@ from clearnav.grid.navmap import NavigationMap
 
 __all__ = ["MedialAxis", "medial_axis"]
 
-# Cosine of the widest angle at which two obstacle points are not yet "opposite".
-_COS_OPPOSITE = 0.0
+# The angle (degrees) wider than which two obstacle points, seen from between them,
+# are on opposite sides.
+OPPOSITE_DEG = 100.0
+_COS_OPPOSITE = math.cos(math.radians(OPPOSITE_DEG))
 
 # Per cell: the feature transform (2 x int32), the mask, the squared gap (int64),
 # the width (float64), the distance to the axis and its column pass (2 x float64),

@@ -35,9 +35,9 @@ from clearnav.grid.navmap import NavigationMap
 
 __all__ = [
     "DEFAULT_WIDTH_FACTOR",
-    "PathBottlenecks",
     "Passage",
     "PassageCrossing",
+    "PathBottlenecks",
     "bottlenecks",
     "plan_bottlenecks",
 ]

@@ -124,7 +124,8 @@ def plot_bottlenecks(
     ax.set_ylim(max(y0, extent[2]), min(y1, extent[3]))
     _figures.orient(ax, grid)
     labelled = "" if len(passages) <= MAX_LABELS else f", the {MAX_LABELS} narrowest labelled"
-    ax.set_title(title or f"{grid.name or 'map'}: {len(passages)} passages{labelled}")
+    noun = "passage" if len(passages) == 1 else "passages"
+    ax.set_title(title or f"{grid.name or 'map'}: {len(passages)} {noun}{labelled}")
     key: list[Artist] = [
         Line2D([], [], color=_AXIS_COLOUR, linewidth=2, label="medial axis"),
         Line2D([], [], color=FITS_COLOUR, linewidth=3, label="passage, robot fits"),
