@@ -109,7 +109,8 @@ def test_the_axis_of_a_simply_connected_corridor_is_connected(shape: str) -> Non
     if shape == "l":
         assert xs.min() <= 10 and ys.max() >= 40  # both legs
     else:
-        assert xs.max() - xs.min() >= 40 and np.mean(np.abs(xs - ys) <= 1) >= 0.9
+        middle = (xs >= 10) & (xs <= 40)  # the ends bend to the cut-off corners
+        assert xs.max() - xs.min() >= 40 and np.all(xs[middle] == ys[middle])
 
 
 def _brute_distance(mask: NDArray[np.bool_]) -> NDArray[np.float64]:
