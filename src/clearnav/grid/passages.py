@@ -58,7 +58,8 @@ class Passage:
     cell : (int, int)
         The narrowest point ``(x, y)``: the axis cell where the best route between
         two of the passage's ends keeps the least clearance (a saddle of the body
-        clearance along the axis).
+        clearance along the axis; of equally narrow cells, as along a corridor,
+        the one nearest their middle).
     world_m : (float, float)
         Its centre in the map frame, metres.
     width_m : float
@@ -131,6 +132,22 @@ def _length_cells(section: NDArray[np.bool_], start: tuple[int, int]) -> float:
     return float(d) + 1.0
 
 
+def _middle_of_ties(
+    body: NDArray[np.float64], saddle: int, xs: NDArray[np.int64], ys: NDArray[np.int64]
+) -> tuple[int, int]:
+    """``(y, x)``: of the section cells as narrow as the saddle, the one nearest their middle.
+
+    Along a corridor of constant width every axis cell is a saddle; the union-find
+    meets the last of them in row-major order, an end of the corridor. Its middle
+    is where a reader looks for it.
+    """
+    value = body.flat[saddle]
+    tied = np.abs(body[ys, xs] - value) <= 1e-9
+    tx, ty = xs[tied], ys[tied]
+    k = int(np.argmin((tx - tx.mean()) ** 2 + (ty - ty.mean()) ** 2))
+    return int(ty[k]), int(tx[k])
+
+
 def _passages(nav: NavigationMap, axis: MedialAxis, threshold: float) -> list[Passage]:
     shape = axis.mask.shape
     narrow = axis.mask & (axis.width_cells < threshold)
@@ -159,7 +176,7 @@ def _passages(nav: NavigationMap, axis: MedialAxis, threshold: float) -> list[Pa
             continue  # a dead end (a room corner's bisector, a niche): nothing passes
         flat = flat_narrow[by_section[bounds[s - 1] : bounds[s]]]
         ys, xs = np.divmod(flat, shape[1])
-        y, x = divmod(int(saddle[s]), shape[1])
+        y, x = _middle_of_ties(body, int(saddle[s]), xs, ys)
         x0, y0 = int(xs.min()), int(ys.min())
         box = sections[y0 : int(ys.max()) + 1, x0 : int(xs.max()) + 1] == s
         cells = np.column_stack([xs, ys]).astype(np.int64)
