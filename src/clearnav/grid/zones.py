@@ -653,6 +653,46 @@ def _overlap_ranges(
     return lo, hi
 
 
+def _axis_index(
+    axis: int, part: slice | NDArray[np.bool_]
+) -> tuple[slice | NDArray[np.bool_], ...]:
+    index: list[slice | NDArray[np.bool_]] = [slice(None), slice(None)]
+    index[axis] = part
+    return tuple(index)
+
+
+def _reduce_axis(
+    values: NDArray[np.generic],
+    axis: int,
+    lo: NDArray[np.int64],
+    hi: NDArray[np.int64],
+    reduce: np.ufunc,
+    identity: float | bool,
+) -> NDArray[np.generic]:
+    """Along ``axis``, reduce ``values[lo[k]..hi[k]]`` into entry k (``identity`` if empty)."""
+    valid = lo <= hi
+    shape = list(values.shape)
+    shape[axis] = len(lo)
+    acc = np.full(shape, identity, dtype=values.dtype)
+    if not valid.any():
+        return acc
+    span = int((hi - lo + 1)[valid].max())
+    rows = np.flatnonzero(valid)
+    first, last = int(rows[0]), int(rows[-1])
+    if span == 1 and last - first + 1 == len(rows) and np.all(np.diff(lo[valid]) == 1):
+        # One mask cell per grid cell, in order (the same resolution, aligned): a slice.
+        start = int(lo[first])
+        src = values[_axis_index(axis, slice(start, start + len(rows)))]
+        acc[_axis_index(axis, slice(first, last + 1))] = src
+        return acc
+    safe_hi = np.where(valid, hi, 0)
+    for d in range(span):
+        idx = np.minimum(np.where(valid, lo + d, 0), safe_hi)
+        acc = reduce(acc, np.take(values, idx, axis=axis))
+    acc[_axis_index(axis, ~valid)] = identity
+    return acc
+
+
 def _resample(
     values: NDArray[np.generic],
     mask: ZoneMask,
@@ -670,19 +710,7 @@ def _resample(
         )
     ):
         lo, hi = _overlap_ranges(n_t, o_t, grid.resolution_m, n_m, o_m, mask.resolution_m)
-        valid = lo <= hi
-        span = int((hi - lo + 1)[valid].max()) if valid.any() else 0
-        shape = list(out.shape)
-        shape[axis] = n_t
-        acc = np.full(shape, identity, dtype=values.dtype)
-        safe_hi = np.where(valid, hi, 0)
-        for d in range(span):
-            idx = np.minimum(np.where(valid, lo + d, 0), safe_hi)
-            acc = reduce(acc, np.take(out, idx, axis=axis))
-        index: list[slice | NDArray[np.bool_]] = [slice(None), slice(None)]
-        index[axis] = ~valid
-        acc[tuple(index)] = identity
-        out = acc
+        out = _reduce_axis(out, axis, lo, hi, reduce, identity)
     return out
 
 
