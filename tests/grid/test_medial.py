@@ -99,7 +99,7 @@ def test_the_axis_of_a_simply_connected_corridor_is_connected(shape: str) -> Non
         ys, xs = np.mgrid[:50, :50]
         free = (np.abs(xs - ys) <= 3) & (xs > 2) & (xs < 47)
     axis = medial_axis(nav_of(~free))
-    labels, n = kernels.label8(np.ascontiguousarray(axis.mask))
+    labels, _ = kernels.label8(np.ascontiguousarray(axis.mask))
     sizes = np.bincount(labels.ravel())[1:]
     main = int(np.argmax(sizes)) + 1
     # One axis along the whole corridor; beside it only the stubs of right-angled

@@ -9,7 +9,7 @@ import sys
 from collections.abc import Sequence
 
 from clearnav import __version__
-from clearnav.cli import batch, bench, demo, plan, ros, scenarios, serve, simulate
+from clearnav.cli import batch, bench, bottlenecks, demo, plan, ros, scenarios, serve, simulate
 from clearnav.cli._common import UsageError, fail
 from clearnav.errors import ClearnavError
 
@@ -27,6 +27,7 @@ def build_parser() -> argparse.ArgumentParser:
     bench.register(sub)
     batch.register(sub)
     scenarios.register(sub)
+    bottlenecks.register(sub)
     ros.register(sub)
     serve.register(sub)
     return parser

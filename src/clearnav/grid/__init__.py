@@ -17,6 +17,7 @@ from clearnav.grid.clearance import (
 )
 from clearnav.grid.components import label_components
 from clearnav.grid.continuous import ClearanceField, MeasureTo
+from clearnav.grid.medial import MedialAxis, medial_axis
 from clearnav.grid.navmap import (
     BORDER_POLICIES,
     BorderPolicy,
@@ -25,6 +26,14 @@ from clearnav.grid.navmap import (
     navigation_map,
 )
 from clearnav.grid.occupancy import UNKNOWN_POLICIES, OccupancyGrid, UnknownPolicy
+from clearnav.grid.passages import (
+    DEFAULT_WIDTH_FACTOR,
+    Passage,
+    PassageCrossing,
+    PathBottlenecks,
+    bottlenecks,
+    plan_bottlenecks,
+)
 from clearnav.grid.zones import (
     KeepoutZone,
     Polygon,
@@ -40,6 +49,7 @@ from clearnav.grid.zones import (
 
 __all__ = [
     "BORDER_POLICIES",
+    "DEFAULT_WIDTH_FACTOR",
     "METRICS",
     "UNKNOWN_POLICIES",
     "BorderPolicy",
@@ -48,22 +58,29 @@ __all__ = [
     "ClearanceParams",
     "KeepoutZone",
     "MeasureTo",
+    "MedialAxis",
     "Metric",
     "NavigationMap",
     "OccupancyGrid",
+    "Passage",
+    "PassageCrossing",
+    "PathBottlenecks",
     "Polygon",
     "SpeedZone",
     "UnknownPolicy",
     "ZoneMask",
     "Zones",
+    "bottlenecks",
     "clearance_map",
     "d_min_from_radius",
     "edge_clearance_map",
     "euclidean_distance_transform",
     "keepout_mask",
     "label_components",
+    "medial_axis",
     "navigation_map",
     "path_enters_keepout",
+    "plan_bottlenecks",
     "segment_enters_polygon",
     "speed_cap_at",
     "speed_limit_map",
