@@ -435,6 +435,10 @@ class ZoneMask:
     origin_x_m: float = 0.0
     origin_y_m: float = 0.0
     name: str = ""
+    # What the arrays hold, found once: controllers look caps up at every step.
+    _has_keepout: bool = field(init=False, repr=False)
+    _has_m_s: bool = field(init=False, repr=False)
+    _has_percent: bool = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         keep = _raster("keepout", self.keepout, np.bool_)
@@ -460,6 +464,9 @@ class ZoneMask:
         except ParameterError as exc:
             raise MapError(str(exc)) from None
         object.__setattr__(self, "keepout", keep)
+        object.__setattr__(self, "_has_keepout", bool(keep.any()))
+        object.__setattr__(self, "_has_m_s", bool(np.isfinite(self._caps_m_s_or_none()).any()))
+        object.__setattr__(self, "_has_percent", bool(np.isfinite(self._percent()).any()))
         object.__setattr__(self, "resolution_m", res)
         object.__setattr__(self, "origin_x_m", ox)
         object.__setattr__(self, "origin_y_m", oy)
@@ -471,11 +478,14 @@ class ZoneMask:
         return (int(self.keepout.shape[0]), int(self.keepout.shape[1]))
 
     @property
+    def has_keepout(self) -> bool:
+        """Whether any cell is keep-out."""
+        return self._has_keepout
+
+    @property
     def has_speed_caps(self) -> bool:
         """Whether any cell carries a cap."""
-        return bool(
-            np.isfinite(self._caps_m_s_or_none()).any() or np.isfinite(self._percent()).any()
-        )
+        return self._has_m_s or self._has_percent
 
     def _caps_m_s_or_none(self) -> NDArray[np.float64]:
         return cast("NDArray[np.float64]", self.speed_cap_m_s)  # never None after __post_init__
@@ -483,17 +493,21 @@ class ZoneMask:
     def _percent(self) -> NDArray[np.float64]:
         return cast("NDArray[np.float64]", self.speed_cap_percent)  # never None after __post_init__
 
-    def caps_m_s(self, max_speed_m_s: float | None) -> NDArray[np.float64]:
-        """(H, W) float64 cap per cell in m/s, ``inf`` where none.
+    def caps_m_s(
+        self, max_speed_m_s: float | None, cells: tuple[slice, slice] | None = None
+    ) -> NDArray[np.float64]:
+        """Cap per cell in m/s, ``inf`` where none.
 
         Parameters
         ----------
         max_speed_m_s : float or None
             The robot's maximum speed, m/s; needed only when a percent cap exists.
+        cells : (slice, slice), optional
+            Rows and columns to return; default the whole raster.
 
         Returns
         -------
-        (H, W) float64
+        (H, W) float64, or the block ``cells`` selects
             The lower of the absolute and the percent cap of each cell.
 
         Raises
@@ -501,12 +515,12 @@ class ZoneMask:
         ParameterError
             A percent cap exists and ``max_speed_m_s`` is None or not > 0.
         """
-        caps = self._caps_m_s_or_none()
-        pct = self._percent()
-        if not np.isfinite(pct).any():
+        where = cells if cells is not None else (slice(None), slice(None))
+        caps = self._caps_m_s_or_none()[where]
+        if not self._has_percent:
             return caps
         top = _max_speed(max_speed_m_s, f"zone mask {self.name!r}")
-        return np.minimum(caps, pct / 100.0 * top)
+        return np.minimum(caps, self._percent()[where] / 100.0 * top)
 
 
 @dataclass(frozen=True, eq=False)
@@ -742,7 +756,7 @@ def keepout_mask(zones: Zones, grid: OccupancyGrid) -> NDArray[np.bool_]:
     for zone in zones.keepout:
         _polygon_cells(zone.polygon, grid, out)
     for mask in zones.masks:
-        if mask.keepout.any():
+        if mask.has_keepout:
             out |= _resample(mask.keepout, mask, grid, np.maximum, False).astype(np.bool_)
     return out
 
@@ -848,7 +862,7 @@ def speed_cap_at(
     for mask in zones.masks:
         cells = _mask_cells_at(mask, x, y)
         if cells is not None and mask.has_speed_caps:
-            cap = min(cap, float(mask.caps_m_s(max_speed_m_s)[cells].min()))
+            cap = min(cap, float(mask.caps_m_s(max_speed_m_s, cells).min()))
     return cap
 
 
@@ -958,7 +972,7 @@ def path_enters_keepout(zones: Zones, path_m: ArrayLike) -> bool:
             ):
                 return True
     for mask in zones.masks:
-        if not mask.keepout.any():
+        if not mask.has_keepout:
             continue
         u = _snap((pts[:, 0] - mask.origin_x_m) / mask.resolution_m)
         v = _snap((pts[:, 1] - mask.origin_y_m) / mask.resolution_m)
