@@ -137,7 +137,7 @@ def corner_cutting_probe() -> dict[str, bool]:
     """
     blocked = np.array([[False, True], [False, False]])
     free = ~blocked
-    cut = {"clearnav": len(astar(blocked, (0, 0), (1, 1)).path_cells) == 2}
+    cut = {"clearnav": len(astar(blocked, (0, 0), (1, 1), tie_break="none").path_cells) == 2}
     pf = tcod.path.Pathfinder(tcod_graph(free, 2, 3))
     pf.add_root((0, 0))
     cut["tcod CustomGraph (condition)"] = len(pf.path_to((1, 1))) == 2
@@ -179,7 +179,7 @@ def run(config: PeersConfig | None = None) -> dict[str, Any]:
     out: dict[str, Any] = {}
 
     def run_clearnav() -> None:
-        out["clearnav"] = astar(blocked, query.start, query.goal)
+        out["clearnav"] = astar(blocked, query.start, query.goal, tie_break="none")
 
     def run_tcod() -> None:
         pf = tcod.path.Pathfinder(graph)

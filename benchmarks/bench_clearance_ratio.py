@@ -50,7 +50,7 @@ def run(config: ClearanceRatioConfig | None = None) -> dict[str, Any]:
     clearance = out["clearance"]
 
     def run_astar() -> None:
-        out["astar"] = astar(blocked, query.start, query.goal)
+        out["astar"] = astar(blocked, query.start, query.goal, tie_break="none")
 
     def run_clearance_astar() -> None:
         out["castar"] = clearance_astar(

@@ -126,10 +126,12 @@ def run(config: BaselineConfig | None = None) -> dict[str, Any]:
         out["baseline"] = heapq_astar(as_lists, query.start, query.goal)
 
     def run_octile() -> None:
-        out["octile"] = astar(blocked, query.start, query.goal)
+        out["octile"] = astar(blocked, query.start, query.goal, tie_break="none")
 
     def run_euclidean() -> None:
-        out["euclidean"] = astar(blocked, query.start, query.goal, heuristic="euclidean")
+        out["euclidean"] = astar(
+            blocked, query.start, query.goal, heuristic="euclidean", tie_break="none"
+        )
 
     times = time_interleaved(
         {"heapq": run_baseline, "clearnav_octile": run_octile, "clearnav_euclid": run_euclidean},

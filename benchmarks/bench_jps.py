@@ -79,10 +79,11 @@ def _suite(scen: Path, cfg: JpsConfig) -> dict[str, Any]:
     rows = read_scen(scen, grid=grid)
     step = max(1, len(rows) // cfg.rows)
     rows = rows[::step][: cfg.rows]
-    planners = {"auto": GridPlanner(grid, "astar", cache_goal=False),
-                "jps": GridPlanner(grid, "astar", jump_points="on", cache_goal=False,
+    planners = {"auto": GridPlanner(grid, "astar", cache_goal=False, tie_break="none"),
+                "jps": GridPlanner(grid, "astar", jump_points="on", cache_goal=False, tie_break="none",
                                    jump_table=False),
-                "cells": GridPlanner(grid, "astar", jump_points="off", cache_goal=False)}  # fmt: skip
+                "cells": GridPlanner(grid, "astar", jump_points="off", cache_goal=False,
+                                     tie_break="none")}  # fmt: skip
     blocked = grid.blocked("obstacle")
     weights = np.where(blocked, np.inf, 1.0).astype(np.float32)
     t0 = time.perf_counter()
@@ -161,10 +162,11 @@ def _suite(scen: Path, cfg: JpsConfig) -> dict[str, Any]:
 def _random(cfg: JpsConfig) -> dict[str, Any]:
     blocked = random_grid(cfg.random_size_cells, 0.2, 2024)
     q = far_apart_query(blocked)
-    planners = {"auto": GridPlanner(blocked, "astar", cache_goal=False),
-                "jps": GridPlanner(blocked, "astar", jump_points="on", cache_goal=False,
+    planners = {"auto": GridPlanner(blocked, "astar", cache_goal=False, tie_break="none"),
+                "jps": GridPlanner(blocked, "astar", jump_points="on", cache_goal=False, tie_break="none",
                                    jump_table=False),
-                "cells": GridPlanner(blocked, "astar", jump_points="off", cache_goal=False)}  # fmt: skip
+                "cells": GridPlanner(blocked, "astar", jump_points="off", cache_goal=False,
+                                     tie_break="none")}  # fmt: skip
     times: dict[str, list[float]] = {k: [] for k in planners}
     out: dict[str, Any] = {}
     for k in range(cfg.random_repeats + 1):

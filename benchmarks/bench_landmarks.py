@@ -33,8 +33,10 @@ LANDMARKS = 8
 
 
 def _compare(world: Any, queries: list[tuple[Any, Any]], rounds: int, **clr: Any) -> dict[str, Any]:
-    planners = {"astar": GridPlanner(world, "astar", cache_goal=False),
-                "astar_cells": GridPlanner(world, "astar", cache_goal=False, jump_points="off"),
+    # A* as issue 12's targets were set: any shortest path (the fastest, jump points).
+    planners = {"astar": GridPlanner(world, "astar", cache_goal=False, tie_break="none"),
+                "astar_cells": GridPlanner(world, "astar", cache_goal=False, jump_points="off",
+                                           tie_break="none"),
                 "clr": GridPlanner(world, "clearance-astar", cache_goal=False, **clr)}  # fmt: skip
     t0 = time.perf_counter()
     planners["clr_lm"] = GridPlanner(world, "clearance-astar", cache_goal=False,

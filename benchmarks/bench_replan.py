@@ -93,8 +93,10 @@ def run(size_cells: int = 2048, replans: int = 20) -> dict[str, Any]:
     clr = clearance_map(blocked, metric="euclidean", unknown="obstacle", border_is_obstacle=True)
     out: dict[str, Any] = {}
     checks = []
-    for label, options in (("astar", {}), ("clearance-astar λ=8", {"weight": 8.0,
-                                                                   "clearance": clr})):  # fmt: skip
+    # A* as issue 12's targets were set, any shortest path: the clearance tie-break's
+    # field has no repair (it is recomputed), measured in bench_tie_break.py.
+    for label, options in (("astar", {"tie_break": "none"}),
+                           ("clearance-astar λ=8", {"weight": 8.0, "clearance": clr})):  # fmt: skip
         name = label.split()[0]
         cached = GridPlanner(blocked, name, **options)  # type: ignore[arg-type]
         fresh = GridPlanner(blocked, name, cache_goal=False, **options)  # type: ignore[arg-type]

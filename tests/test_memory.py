@@ -49,8 +49,9 @@ def test_the_plan_estimate_counts_the_maps_and_the_search() -> None:
     # multiplier (8), g + parent + heap position (16), open list (2).
     assert e.peak_bytes == 45 * SIDE * SIDE
     assert e.what == f"a {SIDE}x{SIDE} plan (clearance-astar)"
-    # A* runs jump point search: g + parent + heap position (16), as the heap kernel.
-    assert plan_estimate((SIDE, SIDE), "astar").bytes_per_cell == 17 + 2 + 16 + 2
+    # A* runs the clearance tie-break: its weight per cell (8), the exact length and the
+    # tie cost (8 + 8), parent and heap position (4 + 4).
+    assert plan_estimate((SIDE, SIDE), "astar").bytes_per_cell == 17 + 2 + 8 + 24 + 2
     assert plan_estimate((SIDE, SIDE), "bfs", navigation_map=False).bytes_per_cell == 2 + 12 + 2
     assert clearance_estimate((10, 10), border_is_obstacle=False).peak_bytes == 900
     with pytest.raises(ParameterError, match="planner must be one of"):
@@ -77,6 +78,8 @@ def test_every_allocating_entry_point_checks(little_memory: list[int]) -> None:
     with pytest.raises(MemoryLimitError, match="clearance map"):
         clearance_map(grid)
     with pytest.raises(MemoryLimitError, match="plan \\(astar\\)"):
+        astar(grid.occupied, (0, 0), (SIDE - 1, SIDE - 1), tie_break="none")
+    with pytest.raises(MemoryLimitError, match="clearance map"):  # the tie-break's
         astar(grid.occupied, (0, 0), (SIDE - 1, SIDE - 1))
     with pytest.raises(MemoryLimitError):
         clearance_astar(grid, (0, 0), (SIDE - 1, SIDE - 1))

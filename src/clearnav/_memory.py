@@ -87,15 +87,18 @@ _KERNEL = {
     "best_first": 8 + 4 + 4,  # g float64, parent int32, heap position int32
     "bfs": 4 + 4 + 4,  # parent, seen mark and FIFO queue, int32
     "jps": 8 + 4 + 4,  # g float64, parent int32, heap position int32 (jump points only)
+    # exact length int64, tie cost float64, parent int32, heap position int32
+    "tie_break": 8 + 8 + 4 + 4,
 }
-Kernel = Literal["monotone", "best_first", "bfs", "jps"]
+Kernel = Literal["monotone", "best_first", "bfs", "jps", "tie_break"]
 
 # Which kernel each planner runs with its defaults (see planning.search.prepare),
 # and whether it has a per-cell penalty array.
 _PLANNERS: dict[str, tuple[Kernel, bool]] = {
     "clearance-astar": ("best_first", True),
-    "astar": ("jps", False),
-    "dijkstra": ("jps", False),
+    # The tie weight 1/(d + 1) is a per-cell array like the penalty's.
+    "astar": ("tie_break", True),
+    "dijkstra": ("tie_break", True),
     "gbfs": ("best_first", False),
     "bfs": ("bfs", False),
 }

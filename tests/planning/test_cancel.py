@@ -1,7 +1,8 @@
 """A search stops when its ``cancel`` event is set: before it starts, or mid-search.
 
-Each of the four kernels is covered: BFS, jump point search (``astar``,
-``dijkstra``), the radix-heap A* (the same with ``jump_points="off"``) and the
+Each of the five kernels is covered: BFS, the clearance tie-break (``astar``,
+``dijkstra`` at their defaults), jump point search (the same with
+``tie_break="none"``), the radix-heap A* (and ``jump_points="off"``) and the
 best-first heap (``clearance-astar``, ``gbfs``). The map is 3000² with a wall
 across it and one gap at the far end, so a search from one side to the other has
 millions of expansions to do; jump point search, which crosses open space in a
@@ -26,12 +27,14 @@ SIZE = 3000
 START = (0, 0)
 GOAL = (SIZE - 1, 0)
 
-# planner name ("/cells": jump_points="off") -> the kernel it runs (checked, so each
-# kernel stays covered)
+# planner name ("/jps": tie_break="none", "/cells": that and jump_points="off") -> the
+# kernel it runs (checked, so each kernel stays covered)
 KERNELS = {
     "bfs": "bfs",
-    "astar": "jps",
-    "dijkstra": "jps",
+    "astar": "tie_break",
+    "dijkstra": "tie_break",
+    "astar/jps": "jps",
+    "dijkstra/jps": "jps",
     "astar/cells": "monotone",
     "dijkstra/cells": "monotone",
     "clearance-astar": "best_first",
@@ -62,9 +65,10 @@ def planner(name: str) -> GridPlanner:
     # No cost-to-go cache: these tests ask for the same goal again and again, and
     # must reach the kernel each time.
     if variant == "cells":
-        return GridPlanner(walled(), base, jump_points="off", cache_goal=False)
+        return GridPlanner(walled(), base, jump_points="off", cache_goal=False, tie_break="none")
     if KERNELS[name] == "jps":  # forced: auto leaves random clutter to the cell kernel
-        return GridPlanner(cluttered(), base, jump_points="on", cache_goal=False)
+        return GridPlanner(cluttered(), base, jump_points="on", cache_goal=False,
+                           tie_break="none")  # fmt: skip
     return GridPlanner(walled(), base, cache_goal=False)
 
 

@@ -1,4 +1,8 @@
-"""Jump point search: the same optimal cost as A* and the Dijkstra oracle, every step legal."""
+"""Jump point search: the same optimal cost as A* and the Dijkstra oracle, every step legal.
+
+Jump points apply to any shortest path (``tie_break="none"``); the default
+clearance tie-break expands cell by cell (tests/planning/test_tie_break.py).
+"""
 
 from __future__ import annotations
 
@@ -23,8 +27,8 @@ def test_jps_cost_equals_astar_and_the_oracle(
     case: tuple[np.ndarray, tuple[int, int], tuple[int, int]], heuristic: str
 ) -> None:
     grid, start, goal = case
-    jps = astar(grid, start, goal, heuristic=heuristic, jump_points="on")  # type: ignore[arg-type]
-    cells = astar(grid, start, goal, heuristic=heuristic, jump_points="off")  # type: ignore[arg-type]
+    jps = astar(grid, start, goal, heuristic=heuristic, jump_points="on", tie_break="none")  # type: ignore[arg-type]
+    cells = astar(grid, start, goal, heuristic=heuristic, jump_points="off", tie_break="none")  # type: ignore[arg-type]
     expected = dijkstra_cost(grid, start, goal, connectivity=8, corner_cutting=False)
     if math.isinf(expected):
         assert jps.status is cells.status is PlanStatus.NO_PATH
@@ -49,7 +53,12 @@ def test_jps_keeps_a_clearance_floor_with_the_same_cost(
         return
     jps = plan(nav, start, goal, search=SearchParams(planner="astar", jump_points="on"))
     cells = plan(nav, start, goal, search=SearchParams(planner="astar", jump_points="off"))
-    dij = plan(nav, start, goal, search=SearchParams(planner="dijkstra", jump_points="on"))
+    dij = plan(
+        nav,
+        start,
+        goal,
+        search=SearchParams(planner="dijkstra", jump_points="on", tie_break="none"),
+    )
     expected = dijkstra_cost(~passable, start, goal, connectivity=8, corner_cutting=False)
     assert jps.status is cells.status is dij.status
     if math.isinf(expected):
@@ -64,7 +73,7 @@ def test_jps_keeps_a_clearance_floor_with_the_same_cost(
 def test_jps_is_chosen_where_it_applies_and_can_be_turned_off() -> None:
     grid = np.zeros((30, 30), dtype=bool)
     grid[5:25, 15] = True
-    kernel = lambda **kw: GridPlanner(grid, **kw)._prepared.kernel  # noqa: E731
+    kernel = lambda **kw: GridPlanner(grid, tie_break="none", **kw)._prepared.kernel  # noqa: E731
     assert kernel(planner="astar") == "jps"
     assert kernel(planner="dijkstra") == "jps"
     assert kernel(planner="clearance-astar", weight=0.0) == "jps"
@@ -74,22 +83,26 @@ def test_jps_is_chosen_where_it_applies_and_can_be_turned_off() -> None:
     assert kernel(planner="clearance-astar", weight=8.0) == "best_first"
     # auto leaves random clutter (free runs of ~5 cells) to the cell-by-cell kernel.
     clutter = np.random.default_rng(3).random((200, 200)) < 0.2
-    assert GridPlanner(clutter, "astar")._prepared.kernel == "monotone"
-    assert GridPlanner(clutter, "astar", jump_points="on")._prepared.kernel == "jps"
+    assert GridPlanner(clutter, "astar", tie_break="none")._prepared.kernel == "monotone"
+    assert GridPlanner(clutter, "astar", jump_points="on",
+                       tie_break="none")._prepared.kernel == "jps"  # fmt: skip
+    # The default tie-break needs every equally short path: no jumps.
+    assert GridPlanner(grid, "astar")._prepared.kernel == "tie_break"
+    assert GridPlanner(grid, "astar", jump_points="on")._prepared.kernel == "tie_break"
     with pytest.raises(ParameterError, match="jump_points"):
         GridPlanner(grid, "astar", jump_points=True)  # type: ignore[arg-type]
-    a = astar(grid, (0, 15), (29, 15))
-    b = astar(grid, (0, 15), (29, 15), jump_points="off")
+    a = astar(grid, (0, 15), (29, 15), tie_break="none")
+    b = astar(grid, (0, 15), (29, 15), jump_points="off", tie_break="none")
     assert a.cost == pytest.approx(b.cost, abs=1e-9) and a.expansions < b.expansions / 5
 
 
 def test_jps_path_is_every_cell_and_the_budget_is_a_status() -> None:
     grid = np.zeros((40, 60), dtype=bool)
     grid[10:30, 20] = grid[10:30, 40] = True
-    r = astar(grid, (0, 20), (59, 20))
+    r = astar(grid, (0, 20), (59, 20), tie_break="none")
     steps = np.abs(np.diff(r.path_cells, axis=0))
     assert (steps.max(axis=1) == 1).all()  # one cell per step, no jumps left in
-    short = astar(grid, (0, 20), (59, 20), max_expansions=2)
+    short = astar(grid, (0, 20), (59, 20), max_expansions=2, tie_break="none")
     assert short.status is PlanStatus.EXPANSION_LIMIT and short.expansions == 2
 
 
@@ -131,7 +144,7 @@ def test_the_jump_table_holds_the_first_jump_point_or_the_free_run(
     case: tuple[np.ndarray, tuple[int, int], tuple[int, int]],
 ) -> None:
     grid, _start, _goal = case
-    p = GridPlanner(grid, "astar", jump_points="on", cache_goal=False)
+    p = GridPlanner(grid, "astar", jump_points="on", cache_goal=False, tie_break="none")
     prep, _ = p._prepared.with_jump_table()
     width_p = grid.shape[1] + 2
     want = _brute_table(prep.passable, width_p)
@@ -147,8 +160,11 @@ def test_jps_plus_finds_the_same_jump_points_and_path_as_jps(
 ) -> None:
     grid, start, goal = case
     plain = GridPlanner(grid, "astar", jump_points="on", cache_goal=False, jump_table=False,
+                        tie_break="none",
                         min_clearance=d_min)  # fmt: skip
-    plus = GridPlanner(grid, "astar", jump_points="on", cache_goal=False, min_clearance=d_min)
+    plus = GridPlanner(
+        grid, "astar", jump_points="on", cache_goal=False, min_clearance=d_min, tie_break="none"
+    )
     free = np.argwhere(plain._prepared.passable.reshape(grid.shape[0] + 2, -1)[1:-1, 1:-1] > 0)
     if len(free) == 0:
         return
@@ -170,7 +186,7 @@ def test_jps_plus_finds_the_same_jump_points_and_path_as_jps(
 def test_the_jump_table_is_built_on_the_second_query_and_rebuilt_when_the_map_changes() -> None:
     occ = np.zeros((40, 60), dtype=bool)
     occ[10:30, 30] = True
-    p = GridPlanner(occ, "astar", cache_goal=False)
+    p = GridPlanner(occ, "astar", cache_goal=False, tie_break="none")
     assert p._prepared.kernel == "jps"
     p.plan((2, 20), (57, 20))
     assert p._prepared.jump_table.shape[0] == 0 and p.jump_table_s == 0.0
@@ -179,7 +195,9 @@ def test_the_jump_table_is_built_on_the_second_query_and_rebuilt_when_the_map_ch
     assert table.shape == (42 * 62, 8) and table.dtype == np.int16 and p.jump_table_s > 0
     p.mark_cells(blocked=[(30, 5)])
     assert p._prepared.jump_table is not table  # rebuilt for the new map
-    fresh = GridPlanner(p.grid.occupied, "astar", cache_goal=False, jump_table=False)
+    fresh = GridPlanner(
+        p.grid.occupied, "astar", cache_goal=False, jump_table=False, tie_break="none"
+    )
     a, b = p.plan((2, 5), (57, 5)), fresh.plan((2, 5), (57, 5))
     np.testing.assert_array_equal(a.path_cells, b.path_cells)
     same = p._prepared.jump_table

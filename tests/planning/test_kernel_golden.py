@@ -56,7 +56,8 @@ def _configs(grid: np.ndarray) -> dict[str, Planner]:
         return lambda g, s, t: planner(g, s, t, **options)
 
     def a(**kw: object) -> Planner:
-        return with_options(astar, unknown="obstacle", corner_cutting=False, **kw)
+        options = {"tie_break": "none", **kw}  # any shortest path, unless a config asks
+        return with_options(astar, unknown="obstacle", corner_cutting=False, **options)
 
     def a_cells(**kw: object) -> Planner:  # every cell expanded: the radix-heap kernel
         return a(jump_points="off", **kw)
@@ -76,17 +77,35 @@ def _configs(grid: np.ndarray) -> dict[str, Planner]:
         "astar8_jps_budget": a(
             connectivity=8, heuristic="octile", max_expansions=10, jump_points="on"
         ),
-        "dijkstra8_jps": with_options(dijkstra, connectivity=8, jump_points="on", **plain),
+        "dijkstra8_jps": with_options(
+            dijkstra, connectivity=8, jump_points="on", tie_break="none", **plain
+        ),
         "astar8_cut": with_options(
-            astar, connectivity=8, corner_cutting=True, heuristic="octile", unknown="obstacle"
+            astar,
+            connectivity=8,
+            corner_cutting=True,
+            heuristic="octile",
+            unknown="obstacle",
+            tie_break="none",
         ),
         "astar8_euclid": a_cells(connectivity=8, heuristic="euclidean"),
         "astar4": a(connectivity=4, heuristic="manhattan"),
         # An inadmissible heuristic runs on the binary-heap kernel with g_weight 1.
         "astar8_manhattan": a(connectivity=8, heuristic="manhattan", allow_inadmissible=True),
         "astar8_budget": a_cells(connectivity=8, heuristic="octile", max_expansions=40),
-        "dijkstra8": with_options(dijkstra, connectivity=8, **cells),
-        "dijkstra4": with_options(dijkstra, connectivity=4, **plain),
+        "dijkstra8": with_options(dijkstra, connectivity=8, tie_break="none", **cells),
+        "dijkstra4": with_options(dijkstra, connectivity=4, tie_break="none", **plain),
+        # The clearance tie-break (the default of A* and Dijkstra): exact lengths, tie cost.
+        "astar8_tie": a(connectivity=8, heuristic="octile", tie_break="clearance"),
+        "astar8_tie_euclid": a(connectivity=8, heuristic="euclidean", tie_break="clearance"),
+        "astar4_tie": a(connectivity=4, heuristic="manhattan", tie_break="clearance"),
+        "astar8_tie_budget": a(
+            connectivity=8, heuristic="octile", max_expansions=40, tie_break="clearance"
+        ),
+        "dijkstra8_tie": with_options(dijkstra, connectivity=8, tie_break="clearance", **plain),
+        "clr_lambda0_tie": ca(
+            weight=0.0, penalty="path", heuristic="octile", tie_break="clearance"
+        ),
         "bfs8": with_options(bfs, connectivity=8, **plain),
         "bfs4": with_options(bfs, connectivity=4, **plain),
         "gbfs8": with_options(greedy_best_first, connectivity=8, heuristic="octile", **plain),

@@ -324,12 +324,12 @@ def test_golden_expansions_are_stable() -> None:
     rng = np.random.default_rng(7)
     grid = rng.random((64, 64)) < 0.25
     grid[0, 0] = grid[63, 63] = False
-    r = astar(grid, (0, 0), (63, 63), jump_points="off")
-    d = dijkstra(grid, (0, 0), (63, 63), jump_points="off")
+    r = astar(grid, (0, 0), (63, 63), jump_points="off", tie_break="none")
+    d = dijkstra(grid, (0, 0), (63, 63), jump_points="off", tie_break="none")
     assert r.cost == pytest.approx(d.cost)
     assert (r.expansions, len(r.path_cells)) == GOLDEN_ASTAR
     assert r.expansions < d.expansions
-    jps = astar(grid, (0, 0), (63, 63), jump_points="on")
+    jps = astar(grid, (0, 0), (63, 63), jump_points="on", tie_break="none")
     assert jps.cost == pytest.approx(r.cost) and (jps.expansions, len(jps.path_cells)) == (558, 92)
 
 

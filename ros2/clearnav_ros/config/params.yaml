@@ -22,6 +22,8 @@ clearnav_planner:
     max_expansions: 0
     # jump point search, for uniform step costs (A*, Dijkstra, Clearance A* at λ = 0) on 8 neighbours without corner cutting, with the same optimal cost: auto where it pays off (everywhere but random clutter, whose scattered single obstacles stop every jump), on wherever it applies, off to expand every cell; default: auto
     jump_points: auto
+    # clearance: among equally short paths return the one with the most clearance (least sum of step length/(d+1)), at no extra length, for the uniform step costs of A*, Dijkstra and Clearance A* at λ = 0 (jump point search then does not apply); none: any shortest path (the fastest, with jump points); default: clearance
+    tie_break: clearance
     # seed: the paper's planner bit for bit (Manhattan clearance, f-only penalty, open border, unknown free); reproduces its results table; default: clearnav's planners
     compat: ''
     # penalty weight λ of Clearance A* (the paper's recommended 8) (in [0, 1e+06]); default: 8

@@ -44,8 +44,9 @@ def movingai_on_cluster(scheduler: str | None = None, workers: int | None = None
                 Query(f"{stem}:{e.index}", e.start, e.goal, e.optimal_length) for e in suite.entries
             )
         # The MovingAI convention on the map as it is: a point robot, no margin.
+        # MovingAI scores lengths only: any shortest path, as in-process.
         params: dict[str, object] = {"planner": "astar", "robot_radius": 0.0,
-                                     "safety_margin": 0.0}  # fmt: skip
+                                     "safety_margin": 0.0, "tie_break": "none"}  # fmt: skip
         if heuristic is not None:
             params["heuristic"] = heuristic
         spec = make_spec(list(maps.values()), [Configuration("astar", params)], queries,

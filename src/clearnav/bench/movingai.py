@@ -360,7 +360,9 @@ def _solve_here(
         # One planner per map: padding and masks are built once, each row times its query.
         # Every row is a search: a goal repeated by consecutive rows must not be answered
         # from the planner's cost-to-go cache.
-        planner = GridPlanner(suite.grid, "astar", heuristic=heuristic, cache_goal=False)
+        # MovingAI scores lengths only: any shortest path, the fastest search.
+        planner = GridPlanner(suite.grid, "astar", heuristic=heuristic, cache_goal=False,
+                              tie_break="none")  # fmt: skip
         answers = []
         for entry in suite.entries:
             r = planner.plan(entry.start, entry.goal)

@@ -356,6 +356,252 @@ def best_first_search(
     return STATUS_NO_PATH, expansions
 
 
+# Lengths of the tie-breaking search as exact integer pairs (straight steps a,
+# diagonal steps b), packed a << 32 | b in one int64: a step adds 1 << 32 or 1,
+# equal lengths are equal integers, and the float a + b·√2 of a pair is the same
+# bits however the pair was reached.
+_PAIR_SHIFT = 32
+_PAIR_LOW = (1 << 32) - 1
+PAIR_STRAIGHT = 1 << 32
+PAIR_DIAGONAL = 1
+
+
+@njit(cache=True, inline="always")
+def pair_length(p: int) -> float:
+    """The length a + b·√2 of a packed pair, cells."""
+    return float(p >> _PAIR_SHIFT) + float(p & _PAIR_LOW) * _SQRT2
+
+
+@njit(cache=True, inline="always")
+def _pair_less(p: int, q: int) -> bool:
+    """Whether length p < length q, exactly (integer arithmetic, no rounding).
+
+    With a = Δstraight and b = Δdiagonal, p - q = a + b·√2: its sign is plain
+    when a and b agree, else that of a² - 2b² (a² = 2b² has no integer solution
+    but 0, 0).
+    """
+    a = (p >> _PAIR_SHIFT) - (q >> _PAIR_SHIFT)
+    b = (p & _PAIR_LOW) - (q & _PAIR_LOW)
+    if a >= 0 and b >= 0:
+        return False
+    if a <= 0 and b <= 0:
+        return True  # not both 0: that case returned above
+    if a > 0:
+        return a * a < 2 * b * b
+    return a * a > 2 * b * b
+
+
+@njit(cache=True, inline="always")
+def _heuristic_pair(kind: int, dx: int, dy: int) -> int:
+    """The heuristic as a packed pair (kinds 0, 1, 3, 4; the euclidean kind 2 has none: 0)."""
+    dx = abs(dx)
+    dy = abs(dy)
+    if kind == 1:
+        return (dx + dy) << _PAIR_SHIFT
+    if kind == 3:
+        lo = min(dx, dy)
+        return ((max(dx, dy) - lo) << _PAIR_SHIFT) | lo
+    if kind == 4:
+        return max(dx, dy) << _PAIR_SHIFT
+    return 0
+
+
+@njit(cache=True, nogil=True)
+def tie_break_search(
+    passable: np.ndarray,
+    tie_weight: np.ndarray,
+    width_p: int,
+    start: int,
+    goal: int,
+    offsets: np.ndarray,
+    move_dx: np.ndarray,
+    move_dy: np.ndarray,
+    step_len: np.ndarray,
+    corner_a: np.ndarray,
+    corner_b: np.ndarray,
+    h_kind: int,
+    tie_h_scale: float,
+    max_expansions: int,
+    gp: np.ndarray,
+    g2: np.ndarray,
+    parent: np.ndarray,
+    pos: np.ndarray,
+    counter: np.ndarray,
+) -> tuple[int, int]:
+    """Shortest paths with the most clearance: A* on lexicographic (length, tie cost).
+
+    The length is exact (``gp``: packed pairs, see :func:`pair_length`), so
+    equally short paths tie exactly and the second cost decides between them:
+    entering cell v adds ``step_len[k] * tie_weight[v]`` to ``g2`` (the caller's
+    weight is 1/(d + 1) of v's clearance d). Lexicographic costs add like numbers,
+    so Dijkstra's argument holds for the pair order, and a heuristic
+    (h, ``tie_h_scale`` · h) with h consistent for the length and ``tie_h_scale``
+    no larger than the smallest weight is consistent for the pair: the path
+    returned is a shortest one, and among shortest ones it has the least tie
+    cost. The heap orders by (f, g2 + h2), f the float of the exact pair f = g + h
+    (kinds 0, 1, 3, 4); with the euclidean kind 2, f = length + h in floats, so
+    rounding may split a tie between two equally short paths (never the length).
+
+    Other arguments, ``pos``, ``counter`` and the return value as for
+    :func:`best_first_search`; ``gp``, ``g2`` and ``parent`` need no initialisation.
+    """
+    heap_node = np.empty(1024, np.int32)
+    heap_f = np.empty(1024, np.float64)
+    heap_t = np.empty(1024, np.float64)
+    goal_x = goal % width_p
+    goal_y = goal // width_p
+    n_off = offsets.shape[0]
+    step_pair = np.empty(n_off, np.int64)
+    for k in range(n_off):
+        step_pair[k] = PAIR_DIAGONAL if move_dx[k] != 0 and move_dy[k] != 0 else PAIR_STRAIGHT
+    exact = h_kind != 2
+
+    gp[start] = 0
+    g2[start] = 0.0
+    parent[start] = -1
+    dx0 = start % width_p - goal_x
+    dy0 = start // width_p - goal_y
+    hf = _heuristic(h_kind, dx0, dy0)
+    f0 = pair_length(_heuristic_pair(h_kind, dx0, dy0)) if exact else hf
+    _heap_push(heap_node, heap_f, heap_t, pos, 0, start, f0, tie_h_scale * hf)
+    size = 1
+    expansions = 0
+
+    while size > 0:
+        size -= 1
+        node = _heap_pop(heap_node, heap_f, heap_t, pos, size)
+        pos[node] = CLOSED
+        if node == goal:
+            return STATUS_FOUND, expansions
+        if expansions >= max_expansions:
+            return STATUS_EXPANSION_LIMIT, expansions
+        expansions += 1
+        if (expansions & _PROGRESS_MASK) == 0:
+            counter[0] = expansions
+            if counter[1] != 0:
+                return STATUS_CANCELLED, expansions
+        gp_node = gp[node]
+        g2_node = g2[node]
+        rel_x = node % width_p - goal_x
+        rel_y = node // width_p - goal_y
+        for k in range(n_off):
+            nb = node + offsets[k]
+            if passable[nb] == 0:
+                continue
+            p = pos[nb]
+            if p == CLOSED:
+                continue
+            ca = corner_a[k]
+            if ca != 0 and (passable[node + ca] == 0 or passable[node + corner_b[k]] == 0):
+                continue
+            tp = gp_node + step_pair[k]
+            t2 = g2_node + step_len[k] * tie_weight[nb]
+            if p != UNSEEN:
+                old = gp[nb]
+                if tp == old:
+                    if not t2 < g2[nb]:
+                        continue
+                elif not _pair_less(tp, old):
+                    continue
+            gp[nb] = tp
+            g2[nb] = t2
+            parent[nb] = node
+            dx = rel_x + move_dx[k]
+            dy = rel_y + move_dy[k]
+            hf = _heuristic(h_kind, dx, dy)
+            f = pair_length(tp + _heuristic_pair(h_kind, dx, dy)) if exact else pair_length(tp) + hf
+            tie = t2 + tie_h_scale * hf
+            if p == UNSEEN:
+                if size == heap_node.shape[0]:
+                    heap_node, heap_f, heap_t = _heap_grown(heap_node, heap_f, heap_t, size)
+                _heap_push(heap_node, heap_f, heap_t, pos, size, nb, f, tie)
+                size += 1
+            else:
+                _heap_decrease_key(heap_node, heap_f, heap_t, pos, nb, f, tie)
+    return STATUS_NO_PATH, expansions
+
+
+@njit(cache=True, nogil=True)
+def tie_break_cost_to_go(
+    passable: np.ndarray,
+    tie_weight: np.ndarray,
+    goal: int,
+    offsets: np.ndarray,
+    step_len: np.ndarray,
+    corner_a: np.ndarray,
+    corner_b: np.ndarray,
+    dist: np.ndarray,
+    counter: np.ndarray,
+    succ: np.ndarray,
+) -> int:
+    """:func:`cost_to_go` for the tie-breaking cost: every cell's shortest path with the most clearance.
+
+    Dijkstra backwards on the lexicographic (length, tie cost) of
+    :func:`tie_break_search`; ``dist`` (filled with +inf) receives each cell's
+    length to ``goal`` and ``succ`` its next cell on that path, so walking
+    ``succ`` from any start gives the path :func:`tie_break_search` returns
+    (up to ties in the tie cost). ``counter`` and the return value as for
+    :func:`cost_to_go`.
+    """
+    n = passable.shape[0]
+    n_off = offsets.shape[0]
+    step_pair = np.empty(n_off, np.int64)
+    for k in range(n_off):
+        step_pair[k] = PAIR_DIAGONAL if step_len[k] > 1.0 else PAIR_STRAIGHT
+    big = np.int64(1) << 62
+    dp = np.full(n, big, np.int64)
+    d2 = np.empty(n, np.float64)
+    heap_node = np.empty(1024, np.int32)
+    heap_key = np.empty(1024, np.float64)
+    heap_tie = np.empty(1024, np.float64)
+    no_index = np.empty(0, np.int32)
+    dp[goal] = 0
+    d2[goal] = 0.0
+    succ[goal] = -1
+    _heap_push(heap_node, heap_key, heap_tie, no_index, 0, goal, 0.0, 0.0)
+    size = 1
+    settled = 0
+    while size > 0:
+        size -= 1
+        key = heap_key[0]
+        tie = heap_tie[0]
+        v = _heap_pop(heap_node, heap_key, heap_tie, no_index, size)
+        length = pair_length(dp[v])
+        if key > length or (key == length and tie > d2[v]):
+            continue  # a stale entry
+        settled += 1
+        if (settled & _PROGRESS_MASK) == 0:
+            counter[0] = settled
+            if counter[1] != 0:
+                return STATUS_CANCELLED
+        dist[v] = length
+        for k in range(n_off):
+            u = v - offsets[k]  # the move k from u lands on v
+            if passable[u] == 0:
+                continue
+            ca = corner_a[k]
+            if ca != 0 and (passable[u + ca] == 0 or passable[u + corner_b[k]] == 0):
+                continue
+            tp = dp[v] + step_pair[k]
+            t2 = d2[v] + step_len[k] * tie_weight[v]
+            old = dp[u]
+            if old != big:
+                if tp == old:
+                    if not t2 < d2[u]:
+                        continue
+                elif not _pair_less(tp, old):
+                    continue
+            dp[u] = tp
+            d2[u] = t2
+            succ[u] = v
+            if size == heap_node.shape[0]:
+                heap_node, heap_key, heap_tie = _heap_grown(heap_node, heap_key, heap_tie, size)
+            _heap_push(heap_node, heap_key, heap_tie, no_index, size, u, pair_length(tp), t2)
+            size += 1
+    counter[0] = settled
+    return STATUS_FOUND
+
+
 @njit(cache=True, inline="always")
 def _bit_length(x: np.uint64, scratch_f: np.ndarray, scratch_u: np.ndarray) -> int:
     """Exact bit length of ``x``: the exponent of a double that holds it exactly."""

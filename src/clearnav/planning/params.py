@@ -8,14 +8,16 @@ from typing import Literal
 from clearnav.params import check, param
 from clearnav.planning.heuristics import Connectivity, HeuristicName
 
-__all__ = ["JUMP_POINTS", "PENALTY_MODES", "PLANNER_NAMES", "JumpPoints", "PenaltyMode",
-           "PenaltyParams", "PlannerName", "SearchParams"]  # fmt: skip
+__all__ = ["JUMP_POINTS", "PENALTY_MODES", "PLANNER_NAMES", "TIE_BREAKS", "JumpPoints",
+           "PenaltyMode", "PenaltyParams", "PlannerName", "SearchParams", "TieBreak"]  # fmt: skip
 
 PenaltyMode = Literal["path", "priority", "inflation"]
 PENALTY_MODES: tuple[PenaltyMode, ...] = ("path", "priority", "inflation")
 PlannerName = Literal["clearance-astar", "astar", "dijkstra", "bfs", "gbfs"]
 JumpPoints = Literal["auto", "on", "off"]
 JUMP_POINTS: tuple[JumpPoints, ...] = ("auto", "on", "off")
+TieBreak = Literal["clearance", "none"]
+TIE_BREAKS: tuple[TieBreak, ...] = ("clearance", "none")
 PLANNER_NAMES: tuple[PlannerName, ...] = ("clearance-astar", "astar", "dijkstra", "bfs", "gbfs")
 
 
@@ -99,6 +101,13 @@ class SearchParams:
         "on 8 neighbours without corner cutting, with the same optimal cost: auto where it "
         "pays off (everywhere but random clutter, whose scattered single obstacles stop "
         "every jump), on wherever it applies, off to expand every cell",
+    )
+    tie_break: TieBreak = param(
+        "clearance",
+        help="clearance: among equally short paths return the one with the most clearance "
+        "(least sum of step length/(d+1)), at no extra length, for the uniform step costs of "
+        "A*, Dijkstra and Clearance A* at λ = 0 (jump point search then does not apply); "
+        "none: any shortest path (the fastest, with jump points)",
     )
     compat: Literal["seed"] | None = param(
         None,

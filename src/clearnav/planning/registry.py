@@ -29,6 +29,7 @@ from clearnav.planning.params import (
     PenaltyParams,
     PlannerName,
     SearchParams,
+    TieBreak,
 )
 from clearnav.planning.result import PlanResult
 from clearnav.planning.search import (
@@ -71,6 +72,9 @@ class PlannerInfo:
         Takes the clearance penalty (λ and its mode).
     optimal : str
         When its paths are optimal for its cost.
+    tie_break : bool
+        Its uniform step costs take the clearance tie-break between equally
+        short paths (``SearchParams.tie_break``; Clearance A* does at λ = 0).
     """
 
     name: PlannerName
@@ -82,6 +86,7 @@ class PlannerInfo:
     g_weight: float = 1.0
     bfs: bool = False
     allow_inadmissible: bool = False
+    tie_break: bool = False
 
     @property
     def clearance_floor(self) -> bool:
@@ -106,6 +111,7 @@ PLANNERS: Mapping[PlannerName, PlannerInfo] = MappingProxyType(
             heuristic=True,
             penalty=False,
             optimal="with an admissible heuristic",
+            tie_break=True,
         ),
         "dijkstra": PlannerInfo(
             "dijkstra",
@@ -114,6 +120,7 @@ PLANNERS: Mapping[PlannerName, PlannerInfo] = MappingProxyType(
             heuristic=False,
             penalty=False,
             optimal="always",
+            tie_break=True,
         ),
         "bfs": PlannerInfo(
             "bfs",
@@ -173,6 +180,9 @@ class GridPlanner:
     Silva 2015: 16 bytes per cell, ``jump_table_s`` seconds, O(8 N)); every jump
     is then a lookup, with the same jump points and paths: 1.1-13x faster per
     query on the MovingAI maps (benchmarks/bench_jps.py).
+    ``tie_break`` (default ``"clearance"``): A* and Dijkstra return, of the
+    equally short paths, the one with the most clearance (see :func:`astar`);
+    ``"none"`` any of them, with jump points where they apply.
     ``inflation_radius``, ``cost_scaling_factor`` and ``cost_travel_multiplier``
     (default: :class:`~clearnav.planning.PenaltyParams`'s, Nav2's) are read by
     ``penalty="inflation"`` only.
@@ -210,6 +220,7 @@ class GridPlanner:
         cache_goal: bool = True,
         landmarks: int = 0,
         jump_table: bool = True,
+        tie_break: TieBreak = SearchParams.tie_break,
     ) -> None:
         info = planner_info(planner)
         if not isinstance(jump_table, bool):
@@ -242,9 +253,11 @@ class GridPlanner:
             _refuse(info, allow_inadmissible=allow_inadmissible)
         if info.name == "gbfs" and heuristic == "zero":
             raise ParameterError("heuristic 'zero' gives greedy best-first search no direction")
+        # The tie-break needs the clearance map where it can apply (uniform costs).
+        needs_clearance = info.penalty or (tie_break == "clearance" and info.tie_break)
         world = world_of(grid, unknown=unknown, min_clearance=min_clearance, clearance=clearance,
                          metric=metric, border_is_obstacle=border_is_obstacle,
-                         needs_clearance=info.penalty)  # fmt: skip
+                         needs_clearance=needs_clearance)  # fmt: skip
         # What update_map needs to build the same world and search on another map.
         self._nav = grid if isinstance(grid, NavigationMap) else None
         self._world_args: dict[str, object] = {
@@ -252,7 +265,7 @@ class GridPlanner:
             "metric": clearance.metric if clearance is not None else metric,
             "border_is_obstacle": (clearance.border_is_obstacle if clearance is not None
                                    else border_is_obstacle),
-            "needs_clearance": info.penalty,
+            "needs_clearance": needs_clearance,
         }  # fmt: skip
         self._prepare_args: dict[str, object] = {
             "planner": info.name, "connectivity": connectivity,
@@ -261,6 +274,7 @@ class GridPlanner:
             "g_weight": info.g_weight,
             "allow_inadmissible": allow_inadmissible or info.allow_inadmissible,
             "penalty": pen, "bfs": info.bfs, "jump_points": jump_points,
+            "tie_break": tie_break,
         }  # fmt: skip
         self._prepared: _Prepared = prepare(world, **self._prepare_args)  # type: ignore[arg-type]
         self.landmark_s = 0.0
@@ -335,6 +349,7 @@ class GridPlanner:
             heuristic=s.heuristic if info.heuristic else None,
             jump_points=s.jump_points,
             cache_goal=cache_goal,
+            tie_break=s.tie_break,
         )
 
     @property

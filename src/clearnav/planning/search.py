@@ -48,6 +48,7 @@ from clearnav.grid.navmap import ClearanceParams, NavigationMap
 from clearnav.grid.occupancy import UNKNOWN_POLICIES, OccupancyGrid, UnknownPolicy
 from clearnav.planning import _kernels
 from clearnav.planning._prepare import (
+    SQRT2,
     Neighbourhood,
     as_cell,
     as_grid,
@@ -69,10 +70,12 @@ from clearnav.planning.heuristics import (
 )
 from clearnav.planning.params import (
     JUMP_POINTS,
+    TIE_BREAKS,
     JumpPoints,
     PenaltyMode,
     PenaltyParams,
     SearchParams,
+    TieBreak,
 )
 from clearnav.planning.result import PlanResult
 
@@ -92,7 +95,7 @@ GridInput = NavigationMap | OccupancyGrid | ArrayLike
 _EMPTY = np.empty(0, dtype=np.float64)
 _NO_TABLE = np.empty((0, 8), dtype=np.int16)
 
-Kernel = Literal["monotone", "best_first", "bfs", "jps"]
+Kernel = Literal["monotone", "best_first", "bfs", "jps", "tie_break"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -239,6 +242,15 @@ class _Workspace:
     def closed(self) -> NDArray[np.uint8]:
         return np.empty(self.n, dtype=np.uint8)
 
+    @cached_property
+    def length_pair(self) -> NDArray[np.int64]:
+        """The tie-breaking search's exact lengths (packed pairs, see ``_kernels.pair_length``)."""
+        return np.empty(self.n, dtype=np.int64)
+
+    @cached_property
+    def tie_cost(self) -> NDArray[np.float64]:
+        return np.empty(self.n, dtype=np.float64)
+
 
 class GoalField:
     """The exact cost-to-go of a planner's last goal, kept for replanning to it.
@@ -314,6 +326,8 @@ def changed_cells(old: _Prepared, new: _Prepared) -> NDArray[np.int64]:
         a = old.step_mult if old.step_mult.shape[0] else np.ones(n)
         b = new.step_mult if new.step_mult.shape[0] else np.ones(n)
         diff |= a != b
+    if old.tie_weight.shape[0] and new.tie_weight.shape[0]:
+        diff |= old.tie_weight != new.tie_weight
     return np.flatnonzero(diff)
 
 
@@ -328,6 +342,11 @@ def repair_field(
     if new.passable[field.goal] == 0:
         field.reset(-1)
         return "dropped", 0, 0
+    if new.kernel == "tie_break":
+        # The lexicographic field has no repair kernel: compute it afresh.
+        field.dist.fill(math.inf)
+        field.succ.fill(-1)
+        return "recomputed", 0, new.fill_field(field.goal, field.dist, field.succ)[1]
     n = new.passable.shape[0]
     if old.step_mult.shape[0] or new.step_mult.shape[0]:
         a = old.step_mult if old.step_mult.shape[0] else np.ones(n)
@@ -349,13 +368,7 @@ def repair_field(
         return "repaired", int(cleared), int(settled)
     field.dist.fill(math.inf)
     field.succ.fill(-1)
-    counter = np.zeros(2, dtype=np.int64)
-    _kernels.cost_to_go(
-        passable=new.passable, step_mult=new.step_mult, goal=field.goal, offsets=nb.offsets,
-        step_len=nb.step_len, corner_a=nb.corner_a, corner_b=nb.corner_b, dist=field.dist,
-        counter=counter, succ=field.succ,
-    )  # fmt: skip
-    return "recomputed", 0, int(counter[0])
+    return "recomputed", 0, new.fill_field(field.goal, field.dist, field.succ)[1]
 
 
 @dataclass(frozen=True, eq=False)
@@ -380,6 +393,10 @@ class _Prepared:
     # JPS+'s jump distances, (N, 8) int16 (int32 on maps over 32 766 cells a side);
     # no rows: the jumps scan the grid.
     jump_table: NDArray[np.integer] = field(default_factory=lambda: _NO_TABLE)
+    # The tie-breaking search's weight 1/(d + 1) per padded cell, and the smallest
+    # one on a passable cell (the scale of its tie heuristic); empty otherwise.
+    tie_weight: NDArray[np.float64] = field(default_factory=lambda: _EMPTY)
+    tie_h_scale: float = 0.0
 
     def with_jump_table(self) -> tuple[_Prepared, float]:
         """A copy whose jump point search reads precomputed jump distances (JPS+), and the seconds.
@@ -534,6 +551,33 @@ class _Prepared:
             return replace(result, cost=result.length_cells)
         return result
 
+    def fill_field(
+        self,
+        goal: int,
+        dist: NDArray[np.float64],
+        succ: NDArray[np.int32],
+        counter: NDArray[np.int64] | None = None,
+    ) -> tuple[int, int]:
+        """Compute ``goal``'s exact cost-to-go into ``dist`` (+inf filled) and ``succ``.
+
+        The tie-breaking configuration's field follows its lexicographic cost, so
+        walking it gives the path a search would. Returns (status, cells settled).
+        """
+        nb = self.nb
+        c = np.zeros(2, dtype=np.int64) if counter is None else counter
+        if self.kernel == "tie_break":
+            status = _kernels.tie_break_cost_to_go(
+                self.passable, self.tie_weight, goal, nb.offsets, nb.step_len, nb.corner_a,
+                nb.corner_b, dist, c, succ,
+            )  # fmt: skip
+        else:
+            status = _kernels.cost_to_go(
+                passable=self.passable, step_mult=self.step_mult, goal=goal, offsets=nb.offsets,
+                step_len=nb.step_len, corner_a=nb.corner_a, corner_b=nb.corner_b, dist=dist,
+                counter=c, succ=succ,
+            )  # fmt: skip
+        return status, int(c[0])
+
     def _follow(
         self,
         ws: _Workspace,
@@ -557,12 +601,7 @@ class _Prepared:
                                         f"{self.world.grid.height} map", n, 12 * n))  # fmt: skip
             dist = np.full(n, math.inf)
             succ = np.full(n, -1, np.int32)
-            status = _kernels.cost_to_go(
-                passable=self.passable, step_mult=self.step_mult, goal=t_flat,
-                offsets=self.nb.offsets, step_len=self.nb.step_len, corner_a=self.nb.corner_a,
-                corner_b=self.nb.corner_b, dist=dist, counter=counter, succ=succ,
-            )  # fmt: skip
-            settled = int(counter[0])
+            status, settled = self.fill_field(t_flat, dist, succ, counter)
             if status != _kernels.STATUS_FOUND:
                 return status, settled, math.inf
             field.dist = dist
@@ -619,6 +658,18 @@ class _Prepared:
             return status, expansions, cost
         ws.pos_clean = False
         ws.pos.fill(_kernels.UNSEEN)
+        if self.kernel == "tie_break":
+            length = ws.length_pair
+            status, expansions = _kernels.tie_break_search(
+                self.passable, self.tie_weight, width_p, s_flat, t_flat, nb.offsets, nb.move_dx,
+                nb.move_dy, nb.step_len, nb.corner_a, nb.corner_b, self.h_code,
+                self.tie_h_scale, budget, length, ws.tie_cost, ws.parent, ws.pos, counter,
+            )  # fmt: skip
+            if status != _kernels.STATUS_FOUND:
+                return status, expansions, math.inf
+            pair = int(length[t_flat])
+            # As _kernels.pair_length computes it: the same float operations.
+            return status, expansions, float(pair >> 32) + float(pair & 0xFFFFFFFF) * SQRT2
         status, expansions = _kernels.best_first_search(
             passable=self.passable, step_mult=self.step_mult, prio_add=self.prio_add,
             width_p=width_p, start=s_flat, goal=t_flat, offsets=nb.offsets,
@@ -739,13 +790,21 @@ def prepare(
     penalty: PenaltyParams | None = None,
     bfs: bool = False,
     jump_points: JumpPoints = SearchParams.jump_points,
+    tie_break: TieBreak = "none",
 ) -> _Prepared:
-    """Build the padded search arrays of one planner configuration on one world."""
+    """Build the padded search arrays of one planner configuration on one world.
+
+    ``tie_break="clearance"`` turns a uniform-cost optimal search (the radix-heap
+    or jump point kernel) into the tie-breaking one, when the world has a
+    clearance map: the same length, the equally short path with the most
+    clearance (:func:`_kernels.tie_break_search`).
+    """
     started = time.perf_counter()
     conn = check_connectivity(connectivity)
     if not isinstance(corner_cutting, bool):
         raise ParameterError(f"corner_cutting must be True or False, got {corner_cutting!r}")
     _validate.choice("jump_points", jump_points, JUMP_POINTS)
+    _validate.choice("tie_break", tie_break, TIE_BREAKS)
     h_name: HeuristicName = default_heuristic(conn) if heuristic is None else heuristic
     h_code = heuristic_code(h_name)
     admissible = is_admissible(h_name, conn)
@@ -776,6 +835,10 @@ def prepare(
         kernel = "monotone"
     else:
         kernel = "best_first"
+    tie_weight = _EMPTY
+    tie_h_scale = 0.0
+    if kernel == "monotone" and tie_break == "clearance" and world.penalty_clearance is not None:
+        kernel = "tie_break"
     cut = corner_cutting and not world.guard_corners
     applies = kernel == "monotone" and jump_points != "off" and conn == 8 and not cut
     width_p = world.grid.width + 2
@@ -785,8 +848,14 @@ def prepare(
         # The same optimal cost from far fewer expansions: only jump points are queued.
         kernel = "jps"
     n = shape[0] * shape[1]
-    per_cell = search_bytes_per_cell(kernel, penalty=penalised) - PASSABLE_BYTES_PER_CELL
+    per_cell = (search_bytes_per_cell(kernel, penalty=penalised or kernel == "tie_break")
+                - PASSABLE_BYTES_PER_CELL)  # fmt: skip
     check_memory(MemoryEstimate(f"a {shape[1]}x{shape[0]} plan ({planner})", n, per_cell * n))
+    if kernel == "tie_break" and world.penalty_clearance is not None:
+        tie_weight = _penalty_array(world.penalty_clearance.distance_cells, 1.0, 0.0)
+        free = interior(world.passable, shape).view(np.bool_)
+        smallest = float(np.min(interior(tie_weight, shape), where=free, initial=math.inf))
+        tie_h_scale = smallest if math.isfinite(smallest) else 0.0
     if penalised and world.penalty_clearance is not None and penalty is not None:
         distance = world.penalty_clearance.distance_cells
         if penalty.penalty == "inflation":
@@ -829,6 +898,8 @@ def prepare(
         optimal=optimal,
         kernel=kernel,
         prep_ms=(time.perf_counter() - started) * 1e3,
+        tie_weight=tie_weight,
+        tie_h_scale=tie_h_scale,
     )
 
 
@@ -897,6 +968,7 @@ def astar(
     max_expansions: int | None = None,
     allow_inadmissible: bool = False,
     jump_points: JumpPoints = SearchParams.jump_points,
+    tie_break: TieBreak = SearchParams.tie_break,
 ) -> PlanResult:
     """Shortest path by A* (straight step 1, diagonal √2).
 
@@ -946,6 +1018,14 @@ def astar(
         ``"on"`` wherever it applies, ``"off"`` never. Ties between equally short
         paths may then fall another way; ``expansions`` counts jump points.
 
+    tie_break : {"clearance", "none"}, default "clearance"
+        ``"clearance"``: of the equally short paths, the one with the least tie
+        cost Σ step length/(d + 1) (d the centre clearance of each cell entered,
+        cells), found exactly (lengths compared as integer pairs of straight and
+        diagonal steps) at no extra length: the limit of the path penalty as
+        λ → 0. It needs the clearance map (computed for a plain grid, its time
+        in ``clearance_ms``) and expands cell by cell, so jump points do not
+        apply. ``"none"``: any shortest path, the fastest (with jump points).
     Returns
     -------
     PlanResult
@@ -982,20 +1062,32 @@ def astar(
     --------
     >>> grid = np.zeros((5, 5), dtype=bool)
     >>> grid[1:4, 2] = True  # a wall in column 2, rows 1..3
-    >>> result = astar(grid, (0, 2), (4, 2))
+    >>> result = astar(grid, (0, 2), (4, 2), tie_break="none")  # jump points
     >>> result.status.value, round(result.length_cells, 4)
     ('found', 6.8284)
     >>> result.path_cells.tolist()  # no corner cutting past the wall's ends
     [[0, 2], [1, 1], [1, 0], [2, 0], [3, 0], [4, 1], [4, 2]]
-    >>> cells = astar(grid, (0, 2), (4, 2), jump_points="off")  # every cell expanded
-    >>> round(cells.cost, 4), result.expansions, cells.expansions
+    >>> cells = astar(grid, (0, 2), (4, 2), jump_points="off", tie_break="none")
+    >>> round(cells.cost, 4), result.expansions, cells.expansions  # every cell expanded
     (6.8284, 7, 14)
+
+    In a corridor (walls on rows 0 and 6), the default tie-break spends the
+    diagonal steps first and runs along the middle, where any shortest path may
+    hug a wall:
+
+    >>> corridor = np.zeros((7, 12), dtype=bool)
+    >>> corridor[0, :] = corridor[6, :] = True
+    >>> astar(corridor, (0, 1), (11, 5)).path_cells[:, 1].tolist()
+    [1, 2, 3, 3, 3, 3, 3, 3, 3, 3, 4, 5]
+    >>> astar(corridor, (0, 1), (11, 5), tie_break="none").path_cells[:, 1].tolist()
+    [1, 2, 3, 4, 5, 5, 5, 5, 5, 5, 5, 5]
     """
-    world = world_of(grid, unknown=unknown, min_clearance=min_clearance)
+    world = world_of(grid, unknown=unknown, min_clearance=min_clearance,
+                     needs_clearance=tie_break == "clearance")  # fmt: skip
     prepared = prepare(world, planner="astar", connectivity=connectivity,
                        corner_cutting=corner_cutting, heuristic=heuristic, g_weight=1.0,
-                       allow_inadmissible=allow_inadmissible,
-                       jump_points=jump_points)  # fmt: skip
+                       allow_inadmissible=allow_inadmissible, jump_points=jump_points,
+                       tie_break=tie_break)  # fmt: skip
     return _once(prepared, start, goal, max_expansions)
 
 
@@ -1010,6 +1102,7 @@ def dijkstra(
     min_clearance: float | None = None,
     max_expansions: int | None = None,
     jump_points: JumpPoints = SearchParams.jump_points,
+    tie_break: TieBreak = SearchParams.tie_break,
 ) -> PlanResult:
     """Shortest path by Dijkstra's algorithm (uniform-cost search, no heuristic).
 
@@ -1048,6 +1141,14 @@ def dijkstra(
         blocked cells lie scattered and where the cell-by-cell kernel is faster),
         ``"on"`` wherever it applies, ``"off"`` never. Ties between equally short
         paths may then fall another way; ``expansions`` counts jump points.
+    tie_break : {"clearance", "none"}, default "clearance"
+        ``"clearance"``: of the equally short paths, the one with the least tie
+        cost Σ step length/(d + 1) (d the centre clearance of each cell entered,
+        cells), found exactly (lengths compared as integer pairs of straight and
+        diagonal steps) at no extra length: the limit of the path penalty as
+        λ → 0. It needs the clearance map (computed for a plain grid, its time
+        in ``clearance_ms``) and expands cell by cell, so jump points do not
+        apply. ``"none"``: any shortest path, the fastest (with jump points).
     Returns
     -------
     PlanResult
@@ -1084,10 +1185,12 @@ def dijkstra(
     >>> dijkstra(np.zeros((5, 5), dtype=bool), (0, 0), (4, 2)).path_cells.tolist()
     [[0, 0], [1, 1], [2, 2], [3, 2], [4, 2]]
     """
-    world = world_of(grid, unknown=unknown, min_clearance=min_clearance)
+    world = world_of(grid, unknown=unknown, min_clearance=min_clearance,
+                     needs_clearance=tie_break == "clearance")  # fmt: skip
     prepared = prepare(world, planner="dijkstra", connectivity=connectivity,
                        corner_cutting=corner_cutting, heuristic="zero", g_weight=1.0,
-                       allow_inadmissible=False, jump_points=jump_points)  # fmt: skip
+                       allow_inadmissible=False, jump_points=jump_points,
+                       tie_break=tie_break)  # fmt: skip
     return _once(prepared, start, goal, max_expansions)
 
 
@@ -1291,6 +1394,7 @@ def clearance_astar(
     unknown: UnknownPolicy | None = None,
     max_expansions: int | None = None,
     jump_points: JumpPoints = SearchParams.jump_points,
+    tie_break: TieBreak = SearchParams.tie_break,
 ) -> PlanResult:
     """Clearance A*: A* that keeps away from obstacles.
 
@@ -1360,6 +1464,9 @@ def clearance_astar(
         blocked cells lie scattered and where the cell-by-cell kernel is faster),
         ``"on"`` wherever it applies, ``"off"`` never. Ties between equally short
         paths may then fall another way; ``expansions`` counts jump points.
+    tie_break : {"clearance", "none"}, default "clearance"
+        At ``weight=0`` (uniform step costs), as for :func:`astar`: the equally
+        short path with the most clearance, or any with ``"none"``.
     Returns
     -------
     PlanResult
@@ -1407,8 +1514,8 @@ def clearance_astar(
                      needs_clearance=True)  # fmt: skip
     prepared = prepare(world, planner="clearance-astar", connectivity=connectivity,
                        corner_cutting=corner_cutting, heuristic=heuristic, g_weight=1.0,
-                       allow_inadmissible=False, penalty=pen,
-                       jump_points=jump_points)  # fmt: skip
+                       allow_inadmissible=False, penalty=pen, jump_points=jump_points,
+                       tie_break=tie_break)  # fmt: skip
     return _once(prepared, start, goal, max_expansions)
 
 
