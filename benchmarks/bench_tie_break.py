@@ -36,7 +36,7 @@ import numpy as np
 
 from _common import Check, far_apart_query, print_report, random_grid
 from clearnav.bench.pairs import sample_pairs
-from clearnav.grid import ClearanceParams, navigation_map
+from clearnav.grid import ClearanceParams, OccupancyGrid, navigation_map
 from clearnav.maps import find_map_for_scen, load_map, read_movingai_map, read_scen
 from clearnav.planning import GridPlanner, warm_up
 from clearnav.planning.metrics import path_metrics
@@ -113,7 +113,9 @@ def run(pairs: int = 100, rows: int = 100, repeats: int = 3) -> dict[str, Any]:
         out[f"movingai/{scen.stem}"] = {"unit": "cells", **_compare(nav, queries, repeats)}
     blocked = random_grid(2048, 0.2, 2024)
     q = far_apart_query(blocked)
-    out["random-2048"] = {"unit": "cells", **_compare(blocked, [(q.start, q.goal)], repeats)}
+    nav = navigation_map(OccupancyGrid(blocked), ClearanceParams(safety_margin_m=0.0),
+                         robot_radius_m=0.0)  # fmt: skip
+    out["random-2048"] = {"unit": "cells", **_compare(nav, [(q.start, q.goal)], repeats)}
     done = {k: v for k, v in out.items() if isinstance(v, dict)}
     checks = [
         Check(target="tie-break: path length vs any shortest path (relative, worst)", unit="",

@@ -28,6 +28,7 @@ import bench_landmarks
 import bench_memory
 import bench_open_world
 import bench_replan
+import bench_tie_break
 from _common import REPO_ROOT, checks_table, machine_info
 
 BENCHMARKS: tuple[tuple[str, Callable[[], dict[str, Any]]], ...] = (
@@ -38,6 +39,7 @@ BENCHMARKS: tuple[tuple[str, Callable[[], dict[str, Any]]], ...] = (
     ("landmarks", bench_landmarks.run),
     ("open_world", bench_open_world.run),
     ("replan", bench_replan.run),
+    ("tie_break", bench_tie_break.run),
     ("batch", bench_batch.run),
     ("memory", bench_memory.run),
     ("compile", bench_compile.run),

@@ -16,6 +16,7 @@ from clearnav.planning.heuristics import (
     default_heuristic,
     is_admissible,
 )
+from clearnav.planning.inflation_fit import InflationFit, fit_inflation
 from clearnav.planning.metrics import PAPER_SAFE_CELLS, MetricsParams, PathMetrics, path_metrics
 from clearnav.planning.params import (
     PENALTY_MODES,
@@ -60,6 +61,7 @@ __all__ = [
     "Escape",
     "GridPlanner",
     "HeuristicName",
+    "InflationFit",
     "MapUpdate",
     "MetricsParams",
     "PathMetrics",
@@ -80,6 +82,7 @@ __all__ = [
     "default_heuristic",
     "dijkstra",
     "escape_cell",
+    "fit_inflation",
     "greedy_best_first",
     "is_admissible",
     "path_metrics",

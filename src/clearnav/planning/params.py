@@ -11,8 +11,8 @@ from clearnav.planning.heuristics import Connectivity, HeuristicName
 __all__ = ["JUMP_POINTS", "PENALTY_MODES", "PLANNER_NAMES", "TIE_BREAKS", "JumpPoints",
            "PenaltyMode", "PenaltyParams", "PlannerName", "SearchParams", "TieBreak"]  # fmt: skip
 
-PenaltyMode = Literal["path", "priority", "inflation"]
-PENALTY_MODES: tuple[PenaltyMode, ...] = ("path", "priority", "inflation")
+PenaltyMode = Literal["path", "priority", "inflation", "band"]
+PENALTY_MODES: tuple[PenaltyMode, ...] = ("path", "priority", "inflation", "band")
 PlannerName = Literal["clearance-astar", "astar", "dijkstra", "bfs", "gbfs"]
 JumpPoints = Literal["auto", "on", "off"]
 JUMP_POINTS: tuple[JumpPoints, ...] = ("auto", "on", "off")
@@ -24,6 +24,14 @@ PLANNER_NAMES: tuple[PlannerName, ...] = ("clearance-astar", "astar", "dijkstra"
 @dataclass(frozen=True, kw_only=True)
 class PenaltyParams:
     """The clearance penalty of Clearance A*: λ/(d + 1) per cell of clearance d (cells).
+
+    ``penalty="band"`` charges clearance in metres instead: a step into a cell
+    of clearance d (to obstacle edges, the distance the robot's floor uses)
+    costs length × (1 + λ·((P − d)/(P − F))^p) below the preferred clearance P
+    (``preferred_clearance``), rising from 1 at P to 1 + λ at the floor F (the
+    robot radius plus the safety margin), and length alone above P: open space
+    is flat (no swerves), a passage narrower than 2P is crossed down its middle
+    (:func:`clearnav.planning.search.band_multiplier`).
 
     ``penalty="inflation"`` replaces λ/(d + 1) by Nav2's cost model (λ is then
     ignored): the cell's InflationLayer cost c(d) from its centre clearance d in
@@ -46,7 +54,27 @@ class PenaltyParams:
         "path",
         help="path: each step costs length × (1 + λ/(d+1)), optimal for that cost; "
         "priority: the paper's formula, λ/(d+1) added to f only; inflation: Nav2's "
-        "inflation-layer cost as Smac 2D's step cost (λ ignored), optimal for that cost",
+        "inflation-layer cost as Smac 2D's step cost (λ ignored), optimal for that cost; "
+        "band: clearance in metres, length × (1 + λ·((P-d)/(P-F))^p) below the preferred "
+        "clearance P, flat above it, optimal for that cost",
+    )
+    preferred_clearance: float = param(
+        0.6,
+        unit="m",
+        gt=0.0,
+        le=1e6,
+        metavar="M",
+        help="--penalty band: the preferred clearance P to obstacle edges; cells with "
+        "more cost their length only, below it the cost rises to 1 + λ at the robot's "
+        "floor (it must exceed the floor: robot radius + safety margin)",
+    )
+    band_exponent: float = param(
+        2.0,
+        ge=1.0,
+        le=16.0,
+        metavar="P",
+        help="--penalty band: the shape p of the rise below the preferred clearance "
+        "(1 linear; larger: flat in the band's middle, steep near the floor)",
     )
     inflation_radius: float = param(
         0.7,

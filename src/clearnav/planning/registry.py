@@ -185,7 +185,8 @@ class GridPlanner:
     ``"none"`` any of them, with jump points where they apply.
     ``inflation_radius``, ``cost_scaling_factor`` and ``cost_travel_multiplier``
     (default: :class:`~clearnav.planning.PenaltyParams`'s, Nav2's) are read by
-    ``penalty="inflation"`` only.
+    ``penalty="inflation"`` only, ``preferred_clearance`` and ``band_exponent``
+    by ``penalty="band"`` only.
 
     >>> import numpy as np
     >>> corridor = np.zeros((5, 7), dtype=bool)
@@ -207,6 +208,8 @@ class GridPlanner:
         inflation_radius: float | None = None,
         cost_scaling_factor: float | None = None,
         cost_travel_multiplier: float | None = None,
+        preferred_clearance: float | None = None,
+        band_exponent: float | None = None,
         min_clearance: float | None = None,
         clearance: ClearanceMap | None = None,
         metric: Metric | None = None,
@@ -236,7 +239,9 @@ class GridPlanner:
             default = PenaltyParams()
             given = {"inflation_radius": inflation_radius,
                      "cost_scaling_factor": cost_scaling_factor,
-                     "cost_travel_multiplier": cost_travel_multiplier}  # fmt: skip
+                     "cost_travel_multiplier": cost_travel_multiplier,
+                     "preferred_clearance": preferred_clearance,
+                     "band_exponent": band_exponent}  # fmt: skip
             pen = PenaltyParams(
                 weight=default.weight if weight is None else weight,
                 penalty=default.penalty if penalty is None else penalty,
@@ -246,7 +251,9 @@ class GridPlanner:
             _refuse(info, weight=weight, penalty=penalty, clearance=clearance, metric=metric,
                     border_is_obstacle=border_is_obstacle, inflation_radius=inflation_radius,
                     cost_scaling_factor=cost_scaling_factor,
-                    cost_travel_multiplier=cost_travel_multiplier)  # fmt: skip
+                    cost_travel_multiplier=cost_travel_multiplier,
+                    preferred_clearance=preferred_clearance,
+                    band_exponent=band_exponent)  # fmt: skip
         if not info.heuristic:
             _refuse(info, heuristic=heuristic)
         if allow_inadmissible and info.name != "astar":
@@ -344,6 +351,8 @@ class GridPlanner:
             inflation_radius=p.inflation_radius if info.penalty else None,
             cost_scaling_factor=p.cost_scaling_factor if info.penalty else None,
             cost_travel_multiplier=p.cost_travel_multiplier if info.penalty else None,
+            preferred_clearance=p.preferred_clearance if info.penalty else None,
+            band_exponent=p.band_exponent if info.penalty else None,
             connectivity=s.connectivity,
             corner_cutting=s.corner_cutting,
             heuristic=s.heuristic if info.heuristic else None,
@@ -370,6 +379,8 @@ class GridPlanner:
             lam = ""
         elif pen.penalty == "inflation":
             lam = f", inflation ×{pen.cost_travel_multiplier:g}"
+        elif pen.penalty == "band":
+            lam = f", λ={pen.weight:g} band below {pen.preferred_clearance:g} m"
         else:
             lam = f", λ={pen.weight:g} ({pen.penalty})"
         return (

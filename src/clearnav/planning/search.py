@@ -82,6 +82,7 @@ from clearnav.planning.result import PlanResult
 __all__ = [
     "GridInput",
     "astar",
+    "band_multiplier",
     "bfs",
     "clearance_astar",
     "dijkstra",
@@ -874,6 +875,8 @@ def prepare(
             free = interior(world.passable, shape).view(np.bool_)
             smallest = float(np.min(inside, where=free, initial=math.inf))
             h_scale = smallest if math.isfinite(smallest) else 1.0
+        elif penalty.penalty == "band":
+            step_mult, h_scale = _band_array(world, penalty)
         elif penalty.penalty == "path":
             step_mult = _penalty_array(distance, lam, 1.0)
             # Every step costs at least its length times the smallest multiplier,
@@ -934,6 +937,52 @@ def inflation_cost(
     cost = np.where(d <= inscribed_radius, 253.0, decay)
     cost = np.where(d <= inflation_radius, cost, 0.0)
     return np.where(d == 0.0, 254.0, cost)
+
+
+def band_multiplier(
+    distance_cells: NDArray[np.float64] | float,
+    *,
+    floor_cells: float,
+    preferred_cells: float,
+    weight: float,
+    exponent: float,
+) -> NDArray[np.float64]:
+    """The step-cost factor of ``penalty="band"`` at clearance ``distance_cells``.
+
+    1 + ``weight``·((P − d)/(P − F))^``exponent`` for d < P (the base clipped to
+    [0, 1], so cells below the floor F, which no plan enters, cost 1 + ``weight``),
+    and 1 from P on (+inf clearance included).
+
+    >>> band_multiplier(np.array([2.0, 3.0, 4.0, 6.0, np.inf]), floor_cells=2.0,
+    ...                 preferred_cells=6.0, weight=8.0, exponent=2.0).tolist()
+    [9.0, 5.5, 3.0, 1.0, 1.0]
+    """
+    d = np.asarray(distance_cells, dtype=np.float64)
+    base = np.clip((preferred_cells - d) / (preferred_cells - floor_cells), 0.0, 1.0)
+    return 1.0 + weight * base**exponent
+
+
+def _band_array(world: World, penalty: PenaltyParams) -> tuple[NDArray[np.float64], float]:
+    """Padded flat band multipliers of a world, and the smallest on a passable cell."""
+    res = world.grid.resolution_m
+    preferred = penalty.preferred_clearance / res
+    floor = world.min_clearance
+    if preferred <= floor:
+        raise ParameterError(
+            f"preferred_clearance {penalty.preferred_clearance:g} m must exceed the robot's "
+            f"floor {floor * res:.4g} m (robot radius + safety margin): the band rises "
+            "from the preferred clearance down to the floor"
+        )
+    distance = world.floor_distance
+    if distance is None:  # no clearance map: nothing is near an obstacle
+        return _EMPTY, 1.0
+    out = padded_full(distance.shape, 1.0, np.float64)
+    inside = interior(out, distance.shape)
+    inside[...] = band_multiplier(distance, floor_cells=floor, preferred_cells=preferred,
+                                  weight=penalty.weight, exponent=penalty.band_exponent)  # fmt: skip
+    free = interior(world.passable, distance.shape).view(np.bool_)
+    smallest = float(np.min(inside, where=free, initial=math.inf))
+    return out, smallest if math.isfinite(smallest) else 1.0
 
 
 def _penalty_array(distance: NDArray[np.float64], lam: float, base: float) -> NDArray[np.float64]:
