@@ -81,7 +81,9 @@ def test_a_start_against_a_wall_moves_out_of_the_floor_and_never_through_the_wal
     e = escape_cell(nav, (18, 15), 1.0)
     assert e.moved and e.cell == (15, 15) and e.moved_m == pytest.approx(0.15)
     assert "start cell (18, 15) has clearance 0.075 m" in e.reason
-    assert "below the robot's floor of 0.2 m; moved 0.15 m to (15, 15)" in e.reason
+    assert e.reason.endswith("below the robot's floor of 0.2 m") and e.moved_m == pytest.approx(
+        0.15
+    )
     # Right beside the wall on its right side: it moves right (x >= 25), not across.
     e = escape_cell(nav, (21, 15), 1.0, name="goal")
     assert e.cell == (25, 15) and e.reason.startswith("goal cell (21, 15)")

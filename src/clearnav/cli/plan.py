@@ -38,15 +38,19 @@ from clearnav.cli._flags import (
 from clearnav.errors import InsufficientClearanceError, RequestError
 from clearnav.grid.navmap import ClearanceParams, NavigationMap, navigation_map
 from clearnav.grid.occupancy import OccupancyGrid
+from clearnav.grid.passages import DEFAULT_WIDTH_FACTOR, PathBottlenecks, plan_bottlenecks
 from clearnav.params import specs
 from clearnav.planning import (
     PAPER_SAFE_CELLS,
     PLANNERS,
+    Escape,
+    EscapeParams,
     MetricsParams,
     PathMetrics,
     PenaltyParams,
     PlanResult,
     SearchParams,
+    escape_cell,
     path_metrics,
     plan,
     warm_up,
@@ -100,6 +104,7 @@ def register(sub: Any) -> None:
     p.add_argument("--world", action="store_true", help="X Y are metres in the map frame")
     add_map_flags(p)
     add_planner_options(p)
+    add_schema_flags(p, (EscapeParams,), title="start and goal escape")
     add_params_file(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--plot", type=Path, default=None, metavar="FILE.png",
@@ -120,6 +125,7 @@ class PlanConfig:
     robot: RobotParams
     metrics: MetricsParams = field(default_factory=MetricsParams)
     smoothing: SmoothingParams = field(default_factory=SmoothingParams)
+    escape: EscapeParams = field(default_factory=EscapeParams)
 
 
 @dataclass(frozen=True)
@@ -133,6 +139,11 @@ class PlanOutcome:
     result: PlanResult
     resolution_source: str = ""
     smoothed: SmoothedPath | None = None
+    # The endpoints that were moved out of the floor, by name ("start", "goal"); the
+    # cells above (``start``, ``goal``) are the ones planned between.
+    escapes: dict[str, Escape] = field(default_factory=dict)
+    # The passages the found path goes through and its tightest point (None: no path).
+    bottlenecks: PathBottlenecks | None = None
 
     @property
     def grid(self) -> OccupancyGrid:
@@ -235,7 +246,8 @@ def plan_config(args: argparse.Namespace) -> PlanConfig:
         if stray:
             raise UsageError(f"{', '.join(stray)} applies to --smooth elastic only")
     return PlanConfig(search, penalty, clearance, resolve(args, RobotParams),
-                      resolve(args, MetricsParams), smoothing)  # fmt: skip
+                      resolve(args, MetricsParams), smoothing,
+                      resolve(args, EscapeParams))  # fmt: skip
 
 
 def build_navmap(
@@ -275,10 +287,14 @@ def plan_from_args(
     start = to_cell(grid, args.start, args.world, "start")
     goal = to_cell(grid, args.goal, args.world, "goal")
     warm_up()  # before the maps are built, so their time is not the kernels' loading
+    nav: NavigationMap | None = None
     try:
         with memory_policy(args), stages or plan_stages(args) as lines:
             check_memory(plan_estimate(grid.shape, config.search.planner))
             nav = build_navmap(grid, config, stage_callback(lines, "distance maps", "lines"))
+            escapes = escape_endpoints(nav, config.escape, start, goal)
+            start = escapes["start"].cell if "start" in escapes else start
+            goal = escapes["goal"].cell if "goal" in escapes else goal
             progress = stage_callback(lines, "search", "expansions")
             if planners is not None and config.search.compat is None:
                 result = planners.plan(nav, config.search, config.penalty, start, goal,
@@ -291,15 +307,64 @@ def plan_from_args(
                 with lines.waiting(f"smoothing ({config.smoothing.smooth})"):
                     smoothed = smooth_path(result, nav, config.smoothing,
                                            keep_min_clearance=seeks_clearance(config.search, config.penalty))  # fmt: skip
+            report = None
+            if result.found:
+                with lines.waiting("bottlenecks (medial axis)"):
+                    report = plan_bottlenecks(nav, result.path_cells,
+                                              max_width_m=bottleneck_width_m(nav))  # fmt: skip
     except RequestError as exc:
-        message = _with_world(str(exc), args) if args.world else str(exc)
-        if not isinstance(exc, InsufficientClearanceError) or nav.floor_to != "edges":
-            raise UsageError(message) from None
-        raise UsageError(
-            f"{message}; the robot does not fit there (--robot-radius 0 --safety-margin 0 plans "
-            "for a point, --border open treats the map edge as open space)"
-        ) from None
-    return PlanOutcome(nav, config, start, goal, result, resolution_source, smoothed)
+        raise UsageError(_refusal(exc, args, nav, config.escape)) from None
+    return PlanOutcome(nav, config, start, goal, result, resolution_source, smoothed,
+                       escapes, report)  # fmt: skip
+
+
+def bottleneck_width_m(nav: NavigationMap) -> float:
+    """The width below which a passage along a plan is reported, metres.
+
+    Two robot widths, as ``clearnav bottlenecks`` reports by default; for a point robot
+    (radius 0, or the paper's ``d_min`` floor) two widths of the floor's disc instead.
+    """
+    radius_m = nav.robot_radius_m
+    if radius_m <= 0.0:
+        radius_m = nav.min_clearance_cells * nav.grid.resolution_m
+    return DEFAULT_WIDTH_FACTOR * 2.0 * radius_m
+
+
+def escape_endpoints(
+    nav: NavigationMap, params: EscapeParams, start: tuple[int, int], goal: tuple[int, int]
+) -> dict[str, Escape]:
+    """The endpoints ``params`` lets escape that had to move, by name ("start", "goal").
+
+    An endpoint that fits stays (and is not listed); one that cannot escape raises as
+    :func:`~clearnav.planning.escape_cell` does (occupied, nothing within the bound).
+    """
+    out: dict[str, Escape] = {}
+    for name, cell, wanted in (("start", start, params.escape_start),
+                               ("goal", goal, params.escape_goal)):  # fmt: skip
+        if wanted:
+            e = escape_cell(nav, cell, params.escape_distance_m, name=name)
+            if e.moved:
+                out[name] = e
+    return out
+
+
+def _refusal(
+    exc: RequestError, args: argparse.Namespace, nav: NavigationMap | None, escape: EscapeParams
+) -> str:
+    """The message of a refused query, with the flags that would get it through."""
+    message = _with_world(str(exc), args) if args.world else str(exc)
+    if not isinstance(exc, InsufficientClearanceError) or nav is None:
+        return message
+    name = "goal" if str(exc).startswith("goal") else "start"
+    if "no cell within" in message:  # escape_cell's refusal: it was on
+        return f"{message} (--escape-distance M allows a longer move)"
+    hints = []
+    if not (escape.escape_goal if name == "goal" else escape.escape_start):
+        hints.append(f"--escape-{name} moves it to the nearest cell where the robot fits")
+    if nav.floor_to == "edges":
+        hints.append("--robot-radius 0 --safety-margin 0 plans for a point, --border open "
+                     "treats the map edge as open space")  # fmt: skip
+    return f"{message}; the robot does not fit there ({'; '.join(hints)})" if hints else message
 
 
 def _with_world(message: str, args: argparse.Namespace) -> str:
@@ -365,6 +430,8 @@ def outcome_json(o: PlanOutcome) -> dict[str, Any]:
         "safe_rule": m.safe_rule,
         "smooth": o.config.smoothing.smooth,
         **_smoothed_json(o.smoothed),
+        "escape": {name: _escape_json(o.grid, e) for name, e in o.escapes.items()},
+        "bottlenecks": None if o.bottlenecks is None else _bottlenecks_json(o),
         "map": {
             "name": o.grid.name,
             "width": o.grid.width,
@@ -374,6 +441,79 @@ def outcome_json(o: PlanOutcome) -> dict[str, Any]:
             "origin_m": [o.grid.origin_x_m, o.grid.origin_y_m],
         },
     }
+
+
+def _escape_json(grid: OccupancyGrid, e: Escape) -> dict[str, Any]:
+    """A moved endpoint: where it was asked for, where it was planned from, why."""
+    return {
+        "original": list(e.original),
+        "original_world": list(grid.cell_to_world(*e.original)),
+        "cell": list(e.cell),
+        "world": list(grid.cell_to_world(*e.cell)),
+        "moved_m": e.moved_m,
+        "reason": e.reason,
+    }
+
+
+def _bottlenecks_json(o: PlanOutcome) -> dict[str, Any]:
+    """The passages the path goes through (narrowest first) and its tightest point."""
+    b = o.bottlenecks
+    assert b is not None  # the caller checks
+    crossings = [
+        {
+            "number": k,
+            "cell": list(c.passage.cell),
+            "world": list(c.passage.world_m),
+            "width_m": c.passage.width_m,
+            "fits": c.passage.fits,
+            "path_clearance_m": c.path_clearance_m,
+            "offset_m": c.offset_m,
+            "path_index": c.path_index,
+            "path_cell": list(c.path_cell),
+        }
+        for k, c in enumerate(b.crossings, start=1)
+    ]
+    return {
+        "max_width_m": bottleneck_width_m(o.nav),
+        "crossings": crossings,
+        "tightest": {
+            "path_index": b.tightest_index,
+            "cell": list(b.tightest_cell),
+            "world": list(b.tightest_world_m),
+            "clearance_m": b.tightest_clearance_m,
+        },
+    }
+
+
+def _escape_text(o: PlanOutcome) -> list[str]:
+    g = o.grid
+    return [f"  {name} moved {e.moved_m:.2f} m from {_xy(g, e.original)} to {_xy(g, e.cell)}: "
+            f"{e.reason}" for name, e in o.escapes.items()]  # fmt: skip
+
+
+def _bottlenecks_text(o: PlanOutcome) -> list[str]:
+    b = o.bottlenecks
+    if b is None:
+        return []
+    width = bottleneck_width_m(o.nav)
+    if not b.crossings:
+        lines = [f"  bottlenecks: the path goes through no passage narrower than {width:.2f} m"]
+    else:
+        lines = [f"  bottlenecks: {len(b.crossings)} passage"
+                 f"{'' if len(b.crossings) == 1 else 's'} narrower than {width:.2f} m on the "
+                 "path, narrowest first"]  # fmt: skip
+    for k, c in enumerate(b.crossings, start=1):
+        p = c.passage
+        lines.append(
+            f"    {k}. width {p.width_m:.2f} m at {_xy(o.grid, p.cell)} (cell {p.cell}, robot "
+            f"{'fits' if p.fits else 'does not fit'}): the path keeps {c.path_clearance_m:.3f} m, "
+            f"{c.offset_m:.2f} m off its middle"
+        )
+    lines.append(
+        f"  tightest point: {b.tightest_clearance_m:.3f} m to obstacle edges at "
+        f"{_xy(o.grid, b.tightest_cell)} (cell {b.tightest_cell})"
+    )
+    return lines
 
 
 def _shape_json(s: PathShape) -> dict[str, float]:
@@ -439,6 +579,7 @@ def outcome_text(o: PlanOutcome) -> str:
         f"  start cell {o.start} at {_xy(g, o.start)} m -> goal cell {o.goal} at "
         f"{_xy(g, o.goal)} m",
         f"  floor: {_floor_text(o.nav)}",
+        *_escape_text(o),
     ]
     if r.found:
         lines += [
@@ -451,6 +592,7 @@ def outcome_text(o: PlanOutcome) -> str:
         ]
         if o.smoothed is not None:
             lines += _smoothed_text(o.smoothed)
+        lines += _bottlenecks_text(o)
     lines.append(
         f"  {r.expansions} expansions, search {r.time_ms:.3f} ms, "
         f"distance maps {o.nav.build_ms:.3f} ms"
@@ -508,5 +650,9 @@ def run(args: argparse.Namespace) -> int:
             smoothed=None
             if outcome.smoothed is None
             else {f"smoothed ({outcome.smoothed.mode})": outcome.smoothed.path_world_m},
+            passages=()
+            if outcome.bottlenecks is None
+            else [c.passage for c in outcome.bottlenecks.crossings],
+            moved_from=[e.original for e in outcome.escapes.values()],
         )
     return EXIT_OK if outcome.result.found else EXIT_NO_PATH

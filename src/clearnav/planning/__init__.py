@@ -7,7 +7,7 @@ CLI name (what each planner takes); :func:`plan` runs any of them from the
 parameter objects :class:`SearchParams` and :class:`PenaltyParams`.
 """
 
-from clearnav.planning.escape import Escape, escape_cell
+from clearnav.planning.escape import Escape, EscapeParams, escape_cell
 from clearnav.planning.heuristics import (
     CONNECTIVITIES,
     HEURISTICS,
@@ -59,6 +59,7 @@ __all__ = [
     "SMOOTH_MODES",
     "Connectivity",
     "Escape",
+    "EscapeParams",
     "GridPlanner",
     "HeuristicName",
     "InflationFit",

@@ -21,9 +21,44 @@ from clearnav import _validate
 from clearnav.errors import CellBlockedError, InsufficientClearanceError, OutOfBoundsError
 from clearnav.grid.components import label_components
 from clearnav.grid.navmap import NavigationMap
+from clearnav.params import check, param
 from clearnav.planning._prepare import as_cell
 
-__all__ = ["Escape", "escape_cell"]
+__all__ = ["DEFAULT_ESCAPE_DISTANCE_M", "Escape", "EscapeParams", "escape_cell"]
+
+# Half a metre: more than the default floor (robot radius 0.2 m + safety margin 0.1 m),
+# so a robot anywhere inside its floor beside a straight wall gets out, and room to spare
+# in a corner (where the way out is diagonal, 0.3 * sqrt(2) = 0.42 m); short enough
+# that a goal stays where it was clicked (the move never crosses a wall in any case: it
+# is through free cells). Nav2's default inflation radius, 0.55 m, is the same order.
+DEFAULT_ESCAPE_DISTANCE_M = 0.5
+
+
+@dataclass(frozen=True, kw_only=True)
+class EscapeParams:
+    """Whether a start or goal inside the clearance floor is moved, and how far it may go.
+
+    >>> EscapeParams(escape_distance_m=0.0)
+    Traceback (most recent call last):
+    ...
+    clearnav.errors.ParameterError: escape_distance (escape_distance_m) must be > 0, got 0.0
+    """
+
+    escape_start: bool = param(
+        False, help="move a start inside the robot's clearance floor to the nearest cell where "
+        "it fits (within --escape-distance)",
+    )  # fmt: skip
+    escape_goal: bool = param(
+        False, help="move a goal inside the robot's clearance floor to the nearest cell where "
+        "it fits (within --escape-distance)",
+    )  # fmt: skip
+    escape_distance_m: float = param(
+        DEFAULT_ESCAPE_DISTANCE_M, unit="m", gt=0.0, public="escape_distance",
+        help="the farthest an escaped start or goal may move, between cell centres",
+    )  # fmt: skip
+
+    def __post_init__(self) -> None:
+        check(self)
 
 
 @dataclass(frozen=True)
@@ -39,7 +74,8 @@ class Escape:
     moved_m : float
         Distance between the two cell centres, metres (0 when not moved).
     reason : str
-        Why it moved (the floor it was below), empty when it did not.
+        Why it had to move (its clearance and the floor it was below), empty when it
+        did not; where it went is ``cell`` and ``moved_m``.
     """
 
     cell: tuple[int, int]
@@ -121,5 +157,4 @@ def escape_cell(
     ys, xs, d_cells = ys[near], xs[near], d_cells[near]
     best = int(np.lexsort((xs, ys, d_cells))[0])
     to = (int(xs[best] + x0), int(ys[best] + y0))
-    moved = float(d_cells[best] * res)
-    return Escape(to, (x, y), moved, f"{why}; moved {moved:.3g} m to ({to[0]}, {to[1]})")
+    return Escape(to, (x, y), float(d_cells[best] * res), why)

@@ -16,7 +16,6 @@ from clearnav.grid.passages import Passage
 from clearnav.viz import figures as _figures
 
 try:
-    from matplotlib import patheffects
     from matplotlib.artist import Artist
     from matplotlib.colors import ListedColormap
     from matplotlib.lines import Line2D
@@ -27,15 +26,12 @@ except ImportError as exc:  # pragma: no cover - exercised only without the extr
 
 __all__ = ["FITS_COLOUR", "NO_FIT_COLOUR", "plot_bottlenecks"]
 
-# Okabe-Ito blue and vermillion: told apart with every common colour-vision deficiency.
-FITS_COLOUR = "#0072b2"
-NO_FIT_COLOUR = "#d55e00"
+FITS_COLOUR = _figures.FITS_COLOUR
+NO_FIT_COLOUR = _figures.NO_FIT_COLOUR
 _FREE_COLOUR = "#f4f4f4"
 _AXIS_COLOUR = "#a0a0a0"
 _PATH_COLOUR = "#009e73"
-_LABEL_STROKE = (patheffects.withStroke(linewidth=2.5, foreground="white"),)
-# More labels than this on one map overlap into noise: the rest are marked, not labelled.
-MAX_LABELS = 40
+MAX_LABELS = _figures.MAX_PASSAGE_LABELS
 
 
 def plot_bottlenecks(
@@ -111,15 +107,7 @@ def plot_bottlenecks(
         ax.plot(path[:, 0], path[:, 1], color=_PATH_COLOUR, linewidth=1.8, label="path",
                 zorder=4)  # fmt: skip
     x0, x1, y0, y1 = _figures.known_view(grid)
-    span = max(x1 - x0, y1 - y0)
-    for k, p in enumerate(passages):
-        colour = FITS_COLOUR if p.fits else NO_FIT_COLOUR
-        ax.plot(*p.world_m, marker="o", markersize=7, markerfacecolor="none",
-                markeredgecolor=colour, markeredgewidth=1.6, zorder=5)  # fmt: skip
-        if k < MAX_LABELS:
-            ax.annotate(f"{k + 1}: {p.width_m:.2f} m", p.world_m, xytext=(5, 4),
-                        textcoords="offset points", fontsize=7 if span > 20 else 8,
-                        color=colour, path_effects=_LABEL_STROKE, zorder=6)  # fmt: skip
+    _figures.mark_passages(ax, passages, span_m=max(x1 - x0, y1 - y0))
     ax.set_xlim(max(x0, extent[0]), min(x1, extent[1]))
     ax.set_ylim(max(y0, extent[2]), min(y1, extent[3]))
     _figures.orient(ax, grid)

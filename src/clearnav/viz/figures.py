@@ -13,6 +13,7 @@ from clearnav.errors import ClearnavError, ParameterError
 from clearnav.grid.clearance import ClearanceMap
 from clearnav.grid.navmap import NavigationMap
 from clearnav.grid.occupancy import OccupancyGrid
+from clearnav.grid.passages import Passage
 from clearnav.planning.result import PlanResult
 
 try:
@@ -30,7 +31,8 @@ except ImportError as exc:  # pragma: no cover - exercised only without the extr
         "clearnav.viz needs matplotlib: install the extra with pip install 'clearnav[viz]'"
     ) from exc
 
-__all__ = ["CLEARANCE_CMAP", "PATH_COLOURS", "agg_figure", "known_view", "plot_plan"]
+__all__ = ["CLEARANCE_CMAP", "PATH_COLOURS", "agg_figure", "known_view", "mark_passages",
+           "plot_plan"]  # fmt: skip
 
 # Colour-blind-safe (Okabe–Ito), readable on the viridis heat map.
 PATH_COLOURS = ("#ffffff", "#e69f00", "#56b4e9", "#009e73", "#f0e442", "#d55e00", "#cc79a7")
@@ -41,6 +43,12 @@ PLAN_STROKE = (patheffects.withStroke(linewidth=3.0, foreground="#202020"),)  # 
 _DISC_STROKE = (patheffects.withStroke(linewidth=2.6, foreground="#202020"),)
 _BELOW_X_LABEL_PT = 34.0
 GOAL_COLOUR = "#d55e00"
+# Okabe-Ito blue and vermillion: told apart with every common colour-vision deficiency.
+FITS_COLOUR = "#0072b2"
+NO_FIT_COLOUR = "#d55e00"
+_LABEL_STROKE = (patheffects.withStroke(linewidth=2.5, foreground="white"),)
+# More labels than this on one map overlap into noise: the rest are marked, not labelled.
+MAX_PASSAGE_LABELS = 40
 
 # viridis without its darkest third: zero clearance is a mid blue (contrast 3.7:1
 # against the black walls, the WCAG minimum for graphics being 3:1), so a wall
@@ -142,6 +150,26 @@ def mark_ends(
                   path_effects=_DISC_STROKE, label=f"robot, r = {radius_m:g} m")]  # fmt: skip
 
 
+def mark_passages(
+    ax: Axes, passages: Sequence[Passage], *, span_m: float, numbers: Sequence[int] | None = None
+) -> None:
+    """Circle each passage's narrowest point and label it ``N: width m``.
+
+    Blue where the robot fits, vermillion where it does not; ``N`` is ``numbers[k]``
+    (default ``k + 1``). The first :data:`MAX_PASSAGE_LABELS` are labelled, the rest
+    only circled. ``span_m``, the view's larger side in metres, picks the font size.
+    """
+    for k, p in enumerate(passages):
+        colour = FITS_COLOUR if p.fits else NO_FIT_COLOUR
+        ax.plot(*p.world_m, marker="o", markersize=7, markerfacecolor="none",
+                markeredgecolor=colour, markeredgewidth=1.6, zorder=12)  # fmt: skip
+        if k < MAX_PASSAGE_LABELS:
+            n = k + 1 if numbers is None else numbers[k]
+            ax.annotate(f"{n}: {p.width_m:.2f} m", p.world_m, xytext=(5, 4),
+                        textcoords="offset points", fontsize=7 if span_m > 20 else 8,
+                        color=colour, path_effects=_LABEL_STROKE, zorder=13)  # fmt: skip
+
+
 def orient(ax: Axes, grid: OccupancyGrid) -> None:
     """Label the axes in metres and, for ``grid.row0_at_top`` maps, put row 0 at the top.
 
@@ -199,6 +227,8 @@ def plot_plan(
     start_cell: tuple[int, int] | None = None,
     goal_cell: tuple[int, int] | None = None,
     smoothed: Mapping[str, ArrayLike] | None = None,
+    passages: Sequence[Passage] = (),
+    moved_from: Sequence[tuple[int, int]] = (),
     dpi: int = 150,
 ) -> Path:
     """Write a PNG of the map, its clearance heat map (m) and the labelled paths.
@@ -230,6 +260,14 @@ def plot_plan(
     smoothed : mapping of str to (N, 2) float array, optional
         Label → a smoothed polyline in metres, drawn over the grid paths in the
         next colours, solid, labelled with its length.
+    passages : sequence of Passage, default ()
+        Narrow passages to mark (the ones a path goes through,
+        :func:`clearnav.grid.passages.plan_bottlenecks`): each narrowest point
+        circled and labelled ``N: width m`` as in the bottleneck figure.
+    moved_from : sequence of (int, int), default ()
+        Cells an endpoint was asked for before it escaped the floor
+        (:func:`clearnav.planning.escape_cell`): each drawn hollow and joined by a
+        dotted line to the nearer of ``start_cell`` and ``goal_cell``.
     dpi : int, default 150
         Resolution, dots per inch; the figure is 8 inches wide.
 
@@ -291,8 +329,24 @@ def plot_plan(
         None if goal_cell is None else grid.cell_to_world(*goal_cell),
         radius_m=world.robot_radius_m,
     )
+    ends = [grid.cell_to_world(*c) for c in (start_cell, goal_cell) if c is not None]
+    for cell in moved_from:
+        was = grid.cell_to_world(*cell)
+        if ends:
+            to = min(ends, key=lambda e: (e[0] - was[0]) ** 2 + (e[1] - was[1]) ** 2)
+            ax.plot([was[0], to[0]], [was[1], to[1]], color="white", linestyle=":",
+                    linewidth=1.5, zorder=9)  # fmt: skip
+        ax.plot(*was, marker="o", markersize=8, markerfacecolor="none", markeredgecolor="white",
+                markeredgewidth=1.5, linestyle="none", zorder=9)  # fmt: skip
+    if moved_from:
+        ax.plot([], [], marker="o", markerfacecolor="none", markeredgecolor="#202020",
+                linestyle=":", color="#202020", label="asked for, moved out of the floor")  # fmt: skip
     # SLAM maps are mostly unknown: show the known part (and every path).
     x0, x1, y0, y1 = known_view(grid)
+    if passages:
+        mark_passages(ax, passages, span_m=max(x1 - x0, y1 - y0))
+        ax.plot([], [], marker="o", markerfacecolor="none", markeredgecolor=FITS_COLOUR,
+                linestyle="none", label="narrow passage on the path: N: width")  # fmt: skip
     drawn = [r.path_world_m for r in paths.values() if r.found] + list(lines.values())
     for pts in drawn:
         if len(pts):
