@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -54,7 +55,12 @@ def test_paired_bootstrap_covers_a_known_shift_and_not_zero() -> None:
 
 def test_the_sweep_has_every_knob_and_marks_nav2_defaults() -> None:
     variants = default_variants()
-    assert variants[0].family == "astar" and len(variants) == 1 + 10 + 10 + 80
+    assert variants[0].family == "astar" and len(variants) == 1 + 10 + 10 + 80 + 48
+    bands = [v.penalty for v in variants if v.family == "band"]
+    assert {(b.preferred_clearance, b.weight, b.band_exponent) for b in bands if b} == {
+        (pref, lam, p) for pref in (0.4, 0.6, 0.8, 1.2) for lam in (2.0, 8.0, 32.0, 128.0)
+        for p in (1.0, 2.0, 4.0)
+    }  # fmt: skip
     shipped = {v.shipped for v in variants if v.shipped}
     assert shipped == set(SHIPPED.values())
     default = PenaltyParams()  # our --penalty inflation defaults are nav2_params.yaml's
@@ -111,6 +117,12 @@ def test_a_small_run_end_to_end() -> None:
     cfg = ParetoConfig(variants=variants[:1] + variants[1:21:3] + variants[21::9], **SMALL)  # type: ignore[arg-type]
     r = run_pareto(_rooms(), cfg)
     assert len(r.pairs) == 6 and r.floor_m == pytest.approx(0.3)
+    low = "preferred-clearance band P=0.4"
+    assert any(s.variant.startswith(low) for s in r.summary)
+    # A band at or below the floor (a robot 0.2 m larger: 0.5 m) is left out.
+    big = run_pareto(_rooms(), replace(cfg, robot_radius_m=0.4, closed_loop_pairs=0))
+    assert any(s.family == "band" for s in big.summary)
+    assert not any(s.variant.startswith(low) for s in big.summary)
     by = {(s.variant, s.smooth): s for s in r.summary}
     assert by[("A*", "none")].extra_length_pct == 0.0
     for s in r.summary:

@@ -61,12 +61,13 @@ __all__ = ["FAMILIES", "BudgetVerdict", "ClosedLoopRow", "Family", "ParetoConfig
            "ParetoRecord", "ParetoReport", "Variant", "VariantSummary", "default_variants",
            "paired_bootstrap", "pareto_front", "run_pareto"]  # fmt: skip
 
-Family = Literal["astar", "path", "priority", "inflation"]
+Family = Literal["astar", "path", "priority", "inflation", "band"]
 FAMILIES: dict[Family, str] = {
     "astar": "A*",
     "path": "path penalty",
     "priority": "priority penalty (the paper)",
     "inflation": "inflation cost (Nav2/Smac 2D)",
+    "band": "preferred-clearance band",
 }
 
 # The sweeps, wide enough that neither family's front is cut short by its last knob
@@ -82,6 +83,11 @@ SHIPPED = {
     (0.55, 10.0, 2.0): "Nav2 code defaults (InflationLayer 0.55 m, 10; Smac 2D 2)",
     (0.7, 3.0, 2.0): "nav2_params.yaml (0.7 m, 3; Smac 2D 2)",
 }
+# The band: the preferred clearance P (from just above the 0.3 m floor of a 0.2 m
+# robot to well into open space), its weight λ at the floor and the shape p.
+BAND_PREFERRED_M = (0.4, 0.6, 0.8, 1.2)
+BAND_LAMBDAS = (2.0, 8.0, 32.0, 128.0)
+BAND_EXPONENTS = (1.0, 2.0, 4.0)
 BUDGETS_PCT = (2.0, 5.0, 10.0)
 # Clearance differences below this are called a tie whatever the bootstrap says.
 _PRACTICAL_M = 0.001
@@ -93,7 +99,7 @@ class Variant:
 
     Attributes
     ----------
-    family : {"astar", "path", "priority", "inflation"}
+    family : {"astar", "path", "priority", "inflation", "band"}
         The cost model.
     label : str
         Its knobs in words, ``"λ=8"``, ``"r=0.7 k=3 c=2"`` ("" for A*).
@@ -116,12 +122,16 @@ class Variant:
 
 
 def default_variants() -> tuple[Variant, ...]:
-    """A*, both λ sweeps and the inflation grid (5 × 4 × 4), Nav2's defaults marked.
+    """A*, both λ sweeps, the inflation grid (5 × 4 × 4) and the band's (4 × 4 × 3).
+
+    Nav2's defaults are marked. A band whose preferred clearance does not exceed
+    a map's floor is left out on that map (:func:`run_pareto`).
 
     Returns
     -------
     tuple of Variant
-        101 variants: A*, 10 path-penalty λ, 10 priority λ, 80 inflation settings.
+        149 variants: A*, 10 path-penalty λ, 10 priority λ, 80 inflation settings,
+        48 bands.
     """
     out = [Variant("astar", "", SearchParams(planner="astar"), None)]
     clr = SearchParams(planner="clearance-astar")
@@ -135,6 +145,12 @@ def default_variants() -> tuple[Variant, ...]:
                                     cost_scaling_factor=k, cost_travel_multiplier=c)  # fmt: skip
                 out.append(Variant("inflation", f"r={r:g} k={k:g} c={c:g}", clr, pen,
                                    SHIPPED.get((r, k, c), "")))  # fmt: skip
+    for pref in BAND_PREFERRED_M:
+        for lam in BAND_LAMBDAS:
+            for p in BAND_EXPONENTS:
+                pen = PenaltyParams(penalty="band", weight=lam, preferred_clearance=pref,
+                                    band_exponent=p)  # fmt: skip
+                out.append(Variant("band", f"P={pref:g} λ={lam:g} p={p:g}", clr, pen))
     return tuple(out)
 
 
@@ -387,6 +403,12 @@ def run_pareto(
     t0 = time.perf_counter()
     warm_up()
     nav = NavigationMap.build(grid, cfg.clearance, robot_radius_m=cfg.robot_radius_m)
+    # A band rises from its preferred clearance down to the floor: one at or below
+    # this map's floor has nothing to rise over.
+    floor_m = nav.min_clearance_cells * grid.resolution_m
+    cfg = replace(cfg, variants=tuple(v for v in cfg.variants if v.penalty is None
+                                      or v.penalty.penalty != "band"
+                                      or v.penalty.preferred_clearance > floor_m))  # fmt: skip
     field_ = ClearanceField(nav)
     pairs = sample_pairs(nav, count=cfg.pairs, seed=cfg.seed, min_distance_m=cfg.min_distance_m)
     safe_m = nav.robot_radius_m + cfg.metrics.safe_margin_m
