@@ -40,6 +40,7 @@ strings, NaN for floats, 0 for integers whose range excludes 0
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -49,6 +50,7 @@ from typing import Any, Literal
 from clearnav.control.registry import CONTROLLER_FLAGS, ControllerChoice
 from clearnav.grid.navmap import ClearanceParams
 from clearnav.params import ParamSpec, check, param, specs
+from clearnav.planning.escape import EscapeParams
 from clearnav.planning.params import PenaltyParams, SearchParams
 from clearnav.planning.smoothing import SmoothingParams
 from clearnav.robot.params import DiffDriveLimits, RobotParams
@@ -155,14 +157,38 @@ class ServiceSpec:
 
 @dataclass(frozen=True)
 class ParamGroup:
-    """Parameters of a node taken from one schema class (all its fields, or those named)."""
+    """Parameters of a node taken from one schema class (all its fields, or those named).
+
+    ``defaults`` gives a node its own default for some of them, ``(public name,
+    value)`` pairs, where a robot needs another than the command line (the planner
+    escapes its start by default: a robot that drifted into its inflation must
+    still be able to leave). The value is checked by the field's rule; the
+    declaration, ``config/params.yaml`` and the schema objects built from the
+    parameters all take it.
+
+    >>> g = ParamGroup(EscapeParams, defaults=(("escape_start", True),))
+    >>> [(s.public, s.default) for s in g.specs()][:2]
+    [('escape_start', True), ('escape_goal', False)]
+    """
 
     schema: type[Any]
     only: tuple[str, ...] | None = None
+    defaults: tuple[tuple[str, Any], ...] = ()
+
+    def __post_init__(self) -> None:
+        names = {s.public for s in specs(self.schema)}
+        for name, _value in self.defaults:
+            if name not in names or (self.only is not None and name not in self.only):
+                raise ValueError(f"{self.schema.__name__} has no parameter {name!r} to default")
 
     def specs(self) -> tuple[ParamSpec, ...]:
-        """The leaf parameters of the group, by public name, in field order."""
-        return tuple(s for s in specs(self.schema) if self.only is None or s.public in self.only)
+        """The leaf parameters of the group, by public name, in field order (node defaults in)."""
+        mine = dict(self.defaults)
+        return tuple(
+            dataclasses.replace(s, default=s.validate(mine[s.public])) if s.public in mine else s
+            for s in specs(self.schema)
+            if self.only is None or s.public in self.only
+        )
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -248,6 +274,9 @@ PLANNER = NodeInterface(
         ParamGroup(SmoothingParams),
         ParamGroup(ClearanceParams),
         _ROBOT_RADIUS,
+        # A robot that drifted into its inflation must still be able to leave: the node
+        # escapes its start by default, its goal only when asked (as the command line).
+        ParamGroup(EscapeParams, defaults=(("escape_start", True),)),
     ),
 )
 FOLLOWER = NodeInterface(

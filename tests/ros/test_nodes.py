@@ -30,6 +30,7 @@ from clearnav.grid.continuous import ClearanceField
 from clearnav.grid.navmap import ClearanceParams, navigation_map
 from clearnav.maps import load_map
 from clearnav.messages import grid_to_msg, msg_to_path, pose_stamped_msg, rclpy_types
+from clearnav.planning.escape import escape_cell
 from clearnav.planning.params import PenaltyParams
 from clearnav.planning.registry import plan
 from clearnav.planning.smoothing import SmoothingParams, smooth_path
@@ -94,6 +95,9 @@ class System:
 
     def errors_since(self, k: int) -> list[str]:
         return [m.msg for m in self.logs[k:] if m.name == PLANNER.name and m.level >= Log.ERROR]
+
+    def warnings_since(self, k: int) -> list[str]:
+        return [m.msg for m in self.logs[k:] if m.name == PLANNER.name and m.level == Log.WARN]
 
 
 def _core_path(start: tuple[float, float], goal: tuple[float, float], **penalty: Any) -> Any:
@@ -355,3 +359,51 @@ def test_a_new_map_of_the_same_geometry_repairs_the_planners_goal_field(system: 
         assert length == pytest.approx(first.length_m)
     finally:
         system.probe.destroy_publisher(publisher)
+
+
+def test_a_start_inside_the_floor_escapes_by_default_and_a_goal_only_when_asked(
+    system: System,
+) -> None:
+    client = AsyncParameterClient(system.probe, PLANNER.name)
+    assert system.spin_until(client.services_are_ready), "no parameter services"
+
+    def set_params(*params: Parameter) -> None:
+        future = client.set_parameters(list(params))
+        assert system.spin_until(future.done)
+        assert all(r.successful for r in future.result().results)
+
+    near_wall = (0.2, 5.2)  # 0.125 m from the left room's wall, the floor is 0.3 m
+    nav, _ = _core_path(START, GOAL)
+    want = escape_cell(nav, nav.grid.world_to_cell(*near_wall), 0.5)
+    assert want.moved and want.cell == (8, 104)
+    assert system.planner.get_parameter("escape_start").value is True  # the node's default
+    assert system.planner.get_parameter("escape_goal").value is False
+    k = len(system.logs)
+    system.initial_pose(*near_wall)
+    got = msg_to_path(system.goal(*GOAL))
+    assert len(got) > 0
+    np.testing.assert_allclose(got[0], nav.grid.cell_to_world(*want.cell))
+    moved = system.planner.last_escapes["start"]
+    assert moved.cell == want.cell and moved.moved_m == pytest.approx(0.2)
+    assert system.spin_until(lambda: bool(system.warnings_since(k))), "no warning of the move"
+    assert "start moved 0.20 m from (0.225, 5.225) m" in system.warnings_since(k)[0]
+    assert "below the robot's floor of 0.3 m" in system.warnings_since(k)[0]
+    # The goal stays where it was asked unless escape_goal is set.
+    system.initial_pose(*START)
+    k = len(system.logs)
+    assert len(system.goal(*near_wall).poses) == 0
+    assert system.spin_until(lambda: bool(system.errors_since(k))), "no error log"
+    assert "goal cell (4, 104)" in system.errors_since(k)[0]
+    try:
+        set_params(Parameter("escape_goal", value=True))
+        got = msg_to_path(system.goal(*near_wall))
+        np.testing.assert_allclose(got[-1], nav.grid.cell_to_world(*want.cell))
+        # Nothing within the bound: refused with the reason.
+        set_params(Parameter("escape_distance", value=0.1))
+        system.initial_pose(*START)
+        k = len(system.logs)
+        assert len(system.goal(*near_wall).poses) == 0
+        assert system.spin_until(lambda: bool(system.errors_since(k))), "no error log"
+        assert "no cell within 0.1 m where the robot fits" in system.errors_since(k)[0]
+    finally:
+        set_params(Parameter("escape_goal", value=False), Parameter("escape_distance", value=0.5))

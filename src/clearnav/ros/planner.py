@@ -17,6 +17,13 @@ The paper's planner node on clearnav's planners:
   request's start to its goal and returns the path without publishing it; its
   ``tolerance`` is ignored (the goal cell must be reachable).
 
+A start inside the robot's clearance floor (a robot that drifted into its
+inflation) is moved to the nearest cell where the robot fits, within
+``escape_distance`` (:func:`~clearnav.planning.escape_cell`, ``escape_start``, on
+by default); the move and its reason are logged as a warning and the path starts
+there. A goal is moved alike only with ``escape_goal``. An occupied start, or one
+with no such cell within the bound, is refused with the reason.
+
 A request that cannot be served (a pose in another frame than ``map``, a NaN
 pose, a goal outside the map or where the robot does not fit, no path, no map
 yet) is an error in the log with the reason and an empty Path, which clears
@@ -27,8 +34,8 @@ previous map.
 Parameters: :class:`~clearnav.planning.SearchParams`,
 :class:`~clearnav.planning.PenaltyParams`, :class:`~clearnav.planning.SmoothingParams`
 (``smooth``: the published path is the smoothed one), :class:`~clearnav.grid.ClearanceParams`
-and ``robot_radius`` (:mod:`clearnav.ros_interface`); an update takes effect at
-the next plan.
+``robot_radius`` and :class:`~clearnav.planning.EscapeParams`
+(:mod:`clearnav.ros_interface`); an update takes effect at the next plan.
 """
 
 from __future__ import annotations
@@ -50,6 +57,7 @@ from clearnav.grid.continuous import ClearanceField
 from clearnav.grid.navmap import ClearanceParams, NavigationMap, navigation_map
 from clearnav.grid.occupancy import OccupancyGrid
 from clearnav.messages import clearance_to_msg, msg_to_grid, path_to_msg, pose_to_xy_yaw
+from clearnav.planning.escape import Escape, EscapeParams, escape_cell
 from clearnav.planning.params import PenaltyParams, SearchParams
 from clearnav.planning.registry import GridPlanner, plan
 from clearnav.planning.result import PlanResult
@@ -90,6 +98,8 @@ class Planner(Node):
         self._goal: tuple[float, float] | None = None
         self._waiting = False  # a goal that waits for its first start
         self.plans = 0  # published plans, found or not (for tests and logs)
+        # The endpoints the last plan moved out of the floor, by name (for tests and logs).
+        self.last_escapes: dict[str, Escape] = {}
         self._path_pub = self.create_publisher(
             self._types.Path, "/vis_path", topic_qos("/vis_path")
         )
@@ -194,6 +204,10 @@ class Planner(Node):
         nav = self.navigation_map()
         grid = nav.grid
         s, g = grid.world_to_cell(*start), grid.world_to_cell(*goal)
+        escape = self._params.get(EscapeParams)
+        self.last_escapes = {}
+        s = self._escaped(nav, s, "start", escape.escape_start, escape.escape_distance_m)
+        g = self._escaped(nav, g, "goal", escape.escape_goal, escape.escape_distance_m)
         search = self._params.get(SearchParams)
         penalty = self._params.get(PenaltyParams)
         if search.compat is not None:
@@ -221,6 +235,22 @@ class Planner(Node):
             self._planner_key = key
             self.last_map_update = None
         return self._planner.plan(s, g, max_expansions=search.max_expansions)
+
+    def _escaped(
+        self, nav: NavigationMap, cell: tuple[int, int], name: str, wanted: bool, bound_m: float
+    ) -> tuple[int, int]:
+        """``cell``, or the nearest cell where the robot fits when ``wanted`` (logged)."""
+        if not wanted:
+            return cell
+        e = escape_cell(nav, cell, bound_m, name=name)
+        if e.moved:
+            self.last_escapes[name] = e
+            grid = nav.grid
+            self.get_logger().warn(
+                f"{name} moved {e.moved_m:.2f} m from {_fmt(grid.cell_to_world(*e.original))} to "
+                f"{_fmt(grid.cell_to_world(*e.cell))}: {e.reason}"
+            )
+        return e.cell
 
     def plan_world(
         self, start: tuple[float, float], goal: tuple[float, float]
