@@ -117,8 +117,8 @@ def test_a_preferred_clearance_not_above_the_floor_is_refused() -> None:
         _band(nav, preferred_clearance=0.3)
     with pytest.raises(ParameterError, match="preferred_clearance"):
         PenaltyParams(penalty="band", preferred_clearance=math.nan)
-    with pytest.raises(ParameterError, match="band_exponent"):
-        PenaltyParams(penalty="band", band_exponent=0.5)
+    with pytest.raises(ParameterError, match="penalty_exponent"):
+        PenaltyParams(penalty="band", penalty_exponent=0.5)
 
 
 def test_the_nav2_fit_imitates_the_band_and_reports_its_error() -> None:

@@ -61,13 +61,14 @@ __all__ = ["FAMILIES", "BudgetVerdict", "ClosedLoopRow", "Family", "ParetoConfig
            "ParetoRecord", "ParetoReport", "Variant", "VariantSummary", "default_variants",
            "paired_bootstrap", "pareto_front", "run_pareto"]  # fmt: skip
 
-Family = Literal["astar", "path", "priority", "inflation", "band"]
+Family = Literal["astar", "path", "priority", "inflation", "band", "centre"]
 FAMILIES: dict[Family, str] = {
     "astar": "A*",
     "path": "path penalty",
     "priority": "priority penalty (the paper)",
     "inflation": "inflation cost (Nav2/Smac 2D)",
     "band": "preferred-clearance band",
+    "centre": "width-aware centring",
 }
 
 # The sweeps, wide enough that neither family's front is cut short by its last knob
@@ -88,6 +89,9 @@ SHIPPED = {
 BAND_PREFERRED_M = (0.4, 0.6, 0.8, 1.2)
 BAND_LAMBDAS = (2.0, 8.0, 32.0, 128.0)
 BAND_EXPONENTS = (1.0, 2.0, 4.0)
+# Width-aware centring: its weight λ at the robot's floor and the shape p.
+CENTRE_LAMBDAS = (1.0, 4.0, 16.0, 64.0)
+CENTRE_EXPONENTS = (1.0, 2.0, 4.0)
 BUDGETS_PCT = (2.0, 5.0, 10.0)
 # Clearance differences below this are called a tie whatever the bootstrap says.
 _PRACTICAL_M = 0.001
@@ -99,7 +103,7 @@ class Variant:
 
     Attributes
     ----------
-    family : {"astar", "path", "priority", "inflation", "band"}
+    family : {"astar", "path", "priority", "inflation", "band", "centre"}
         The cost model.
     label : str
         Its knobs in words, ``"λ=8"``, ``"r=0.7 k=3 c=2"`` ("" for A*).
@@ -122,7 +126,7 @@ class Variant:
 
 
 def default_variants() -> tuple[Variant, ...]:
-    """A*, both λ sweeps, the inflation grid (5 × 4 × 4) and the band's (4 × 4 × 3).
+    """A*, both λ sweeps and the grids of inflation (5×4×4), band (4×4×3), centring (4×3).
 
     Nav2's defaults are marked. A band whose preferred clearance does not exceed
     a map's floor is left out on that map (:func:`run_pareto`).
@@ -130,8 +134,8 @@ def default_variants() -> tuple[Variant, ...]:
     Returns
     -------
     tuple of Variant
-        149 variants: A*, 10 path-penalty λ, 10 priority λ, 80 inflation settings,
-        48 bands.
+        161 variants: A*, 10 path-penalty λ, 10 priority λ, 80 inflation settings,
+        48 bands, 12 centrings.
     """
     out = [Variant("astar", "", SearchParams(planner="astar"), None)]
     clr = SearchParams(planner="clearance-astar")
@@ -149,8 +153,12 @@ def default_variants() -> tuple[Variant, ...]:
         for lam in BAND_LAMBDAS:
             for p in BAND_EXPONENTS:
                 pen = PenaltyParams(penalty="band", weight=lam, preferred_clearance=pref,
-                                    band_exponent=p)  # fmt: skip
+                                    penalty_exponent=p)  # fmt: skip
                 out.append(Variant("band", f"P={pref:g} λ={lam:g} p={p:g}", clr, pen))
+    for lam in CENTRE_LAMBDAS:
+        for p in CENTRE_EXPONENTS:
+            pen = PenaltyParams(penalty="centre", weight=lam, penalty_exponent=p)
+            out.append(Variant("centre", f"λ={lam:g} p={p:g}", clr, pen))
     return tuple(out)
 
 

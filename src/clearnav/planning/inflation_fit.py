@@ -132,7 +132,7 @@ def fit_inflation(nav: NavigationMap, penalty: PenaltyParams) -> InflationFit:
     pairs, counts = np.unique(np.stack([body[keep], centre[keep]]), axis=1, return_counts=True)
     cells = int(counts.sum())
     target = band_multiplier(pairs[0], floor_cells=floor, preferred_cells=preferred,
-                             weight=penalty.weight, exponent=penalty.band_exponent) - 1.0  # fmt: skip
+                             weight=penalty.weight, exponent=penalty.penalty_exponent) - 1.0  # fmt: skip
     centre_m = pairs[1] * res
     w = counts.astype(np.float64)
     best = (math.inf, 0.0, 0.0, 0.0)

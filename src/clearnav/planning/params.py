@@ -11,8 +11,8 @@ from clearnav.planning.heuristics import Connectivity, HeuristicName
 __all__ = ["JUMP_POINTS", "PENALTY_MODES", "PLANNER_NAMES", "TIE_BREAKS", "JumpPoints",
            "PenaltyMode", "PenaltyParams", "PlannerName", "SearchParams", "TieBreak"]  # fmt: skip
 
-PenaltyMode = Literal["path", "priority", "inflation", "band"]
-PENALTY_MODES: tuple[PenaltyMode, ...] = ("path", "priority", "inflation", "band")
+PenaltyMode = Literal["path", "priority", "inflation", "band", "centre"]
+PENALTY_MODES: tuple[PenaltyMode, ...] = ("path", "priority", "inflation", "band", "centre")
 PlannerName = Literal["clearance-astar", "astar", "dijkstra", "bfs", "gbfs"]
 JumpPoints = Literal["auto", "on", "off"]
 JUMP_POINTS: tuple[JumpPoints, ...] = ("auto", "on", "off")
@@ -32,6 +32,14 @@ class PenaltyParams:
     robot radius plus the safety margin), and length alone above P: open space
     is flat (no swerves), a passage narrower than 2P is crossed down its middle
     (:func:`clearnav.planning.search.band_multiplier`).
+
+    ``penalty="centre"`` centres by the local passage width instead, whatever
+    it is: with d the clearance above the floor and e the distance to the medial
+    axis of the free space (:func:`clearnav.grid.medial_axis`), t = e/(d + e) is
+    the robot's position across the room it has, 0 on the axis and 1 where it
+    touches its floor, and a step costs length × (1 + λ·t^p) (a Voronoi field,
+    after Dolgov et al. 2010, normalised so that every passage's middle costs
+    nothing, a doorway one cell wider than the robot's floor included).
 
     ``penalty="inflation"`` replaces λ/(d + 1) by Nav2's cost model (λ is then
     ignored): the cell's InflationLayer cost c(d) from its centre clearance d in
@@ -56,7 +64,9 @@ class PenaltyParams:
         "priority: the paper's formula, λ/(d+1) added to f only; inflation: Nav2's "
         "inflation-layer cost as Smac 2D's step cost (λ ignored), optimal for that cost; "
         "band: clearance in metres, length × (1 + λ·((P-d)/(P-F))^p) below the preferred "
-        "clearance P, flat above it, optimal for that cost",
+        "clearance P, flat above it; centre: length × (1 + λ·t^p) with t the position "
+        "across the passage (0 on its medial axis, 1 at the robot's floor), every "
+        "passage centred whatever its width; both optimal for their cost",
     )
     preferred_clearance: float = param(
         0.6,
@@ -68,13 +78,13 @@ class PenaltyParams:
         "more cost their length only, below it the cost rises to 1 + λ at the robot's "
         "floor (it must exceed the floor: robot radius + safety margin)",
     )
-    band_exponent: float = param(
+    penalty_exponent: float = param(
         2.0,
         ge=1.0,
         le=16.0,
         metavar="P",
-        help="--penalty band: the shape p of the rise below the preferred clearance "
-        "(1 linear; larger: flat in the band's middle, steep near the floor)",
+        help="--penalty band and centre: the shape p of the rise (1 linear; larger: flat "
+        "in the middle, steep near the floor)",
     )
     inflation_radius: float = param(
         0.7,

@@ -185,7 +185,7 @@ class GridPlanner:
     ``"none"`` any of them, with jump points where they apply.
     ``inflation_radius``, ``cost_scaling_factor`` and ``cost_travel_multiplier``
     (default: :class:`~clearnav.planning.PenaltyParams`'s, Nav2's) are read by
-    ``penalty="inflation"`` only, ``preferred_clearance`` and ``band_exponent``
+    ``penalty="inflation"`` only, ``preferred_clearance`` and ``penalty_exponent``
     by ``penalty="band"`` only.
 
     >>> import numpy as np
@@ -209,7 +209,7 @@ class GridPlanner:
         cost_scaling_factor: float | None = None,
         cost_travel_multiplier: float | None = None,
         preferred_clearance: float | None = None,
-        band_exponent: float | None = None,
+        penalty_exponent: float | None = None,
         min_clearance: float | None = None,
         clearance: ClearanceMap | None = None,
         metric: Metric | None = None,
@@ -241,7 +241,7 @@ class GridPlanner:
                      "cost_scaling_factor": cost_scaling_factor,
                      "cost_travel_multiplier": cost_travel_multiplier,
                      "preferred_clearance": preferred_clearance,
-                     "band_exponent": band_exponent}  # fmt: skip
+                     "penalty_exponent": penalty_exponent}  # fmt: skip
             pen = PenaltyParams(
                 weight=default.weight if weight is None else weight,
                 penalty=default.penalty if penalty is None else penalty,
@@ -253,7 +253,7 @@ class GridPlanner:
                     cost_scaling_factor=cost_scaling_factor,
                     cost_travel_multiplier=cost_travel_multiplier,
                     preferred_clearance=preferred_clearance,
-                    band_exponent=band_exponent)  # fmt: skip
+                    penalty_exponent=penalty_exponent)  # fmt: skip
         if not info.heuristic:
             _refuse(info, heuristic=heuristic)
         if allow_inadmissible and info.name != "astar":
@@ -352,7 +352,7 @@ class GridPlanner:
             cost_scaling_factor=p.cost_scaling_factor if info.penalty else None,
             cost_travel_multiplier=p.cost_travel_multiplier if info.penalty else None,
             preferred_clearance=p.preferred_clearance if info.penalty else None,
-            band_exponent=p.band_exponent if info.penalty else None,
+            penalty_exponent=p.penalty_exponent if info.penalty else None,
             connectivity=s.connectivity,
             corner_cutting=s.corner_cutting,
             heuristic=s.heuristic if info.heuristic else None,

@@ -44,6 +44,7 @@ from clearnav._progress import ProgressCallback
 from clearnav.errors import ParameterError
 from clearnav.grid.clearance import ClearanceMap, Metric, clearance_map
 from clearnav.grid.components import label_components
+from clearnav.grid.medial import medial_axis
 from clearnav.grid.navmap import ClearanceParams, NavigationMap
 from clearnav.grid.occupancy import UNKNOWN_POLICIES, OccupancyGrid, UnknownPolicy
 from clearnav.planning import _kernels
@@ -84,6 +85,7 @@ __all__ = [
     "astar",
     "band_multiplier",
     "bfs",
+    "centre_multiplier",
     "clearance_astar",
     "dijkstra",
     "greedy_best_first",
@@ -117,6 +119,7 @@ class World:
     guard_corners: bool
     clearance_ms: float
     robot_radius_m: float = 0.0
+    navigation_map: NavigationMap | None = None
 
 
 def world_of(
@@ -167,6 +170,7 @@ def world_of(
             guard_corners=nav.floor_to == "edges" and nav.min_clearance_cells > 0.0,
             clearance_ms=nav.build_ms,
             robot_radius_m=nav.robot_radius_m,
+            navigation_map=nav,
         )
     grid = as_grid(grid_in)
     policy: UnknownPolicy = ClearanceParams.unknown if unknown is None else unknown
@@ -877,6 +881,8 @@ def prepare(
             h_scale = smallest if math.isfinite(smallest) else 1.0
         elif penalty.penalty == "band":
             step_mult, h_scale = _band_array(world, penalty)
+        elif penalty.penalty == "centre":
+            step_mult, h_scale = _centre_array(world, penalty)
         elif penalty.penalty == "path":
             step_mult = _penalty_array(distance, lam, 1.0)
             # Every step costs at least its length times the smallest multiplier,
@@ -979,10 +985,55 @@ def _band_array(world: World, penalty: PenaltyParams) -> tuple[NDArray[np.float6
     out = padded_full(distance.shape, 1.0, np.float64)
     inside = interior(out, distance.shape)
     inside[...] = band_multiplier(distance, floor_cells=floor, preferred_cells=preferred,
-                                  weight=penalty.weight, exponent=penalty.band_exponent)  # fmt: skip
+                                  weight=penalty.weight, exponent=penalty.penalty_exponent)  # fmt: skip
     free = interior(world.passable, distance.shape).view(np.bool_)
     smallest = float(np.min(inside, where=free, initial=math.inf))
     return out, smallest if math.isfinite(smallest) else 1.0
+
+
+def centre_multiplier(
+    above_floor_cells: NDArray[np.float64],
+    to_axis_cells: NDArray[np.float64],
+    *,
+    weight: float,
+    exponent: float,
+) -> NDArray[np.float64]:
+    """The step-cost factor of ``penalty="centre"``: 1 + ``weight``·t^``exponent``.
+
+    t = e/(d + e) with d the clearance above the floor and e the distance to the
+    medial axis (cells, clipped at 0): 0 on the axis, 1 at the floor, the same
+    at the same relative position across a passage of any width; 0 where both
+    are 0 (an axis cell on the floor: a doorway just wide enough) and where the
+    axis is infinitely far (no wall anywhere).
+
+    >>> centre_multiplier(np.array([0.0, 1.0, 3.0, 0.0]), np.array([3.0, 1.0, 0.0, 0.0]),
+    ...                   weight=8.0, exponent=2.0).tolist()
+    [9.0, 3.0, 1.0, 1.0]
+    """
+    d = np.maximum(np.asarray(above_floor_cells, dtype=np.float64), 0.0)
+    e = np.maximum(np.asarray(to_axis_cells, dtype=np.float64), 0.0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        t = np.where(np.isfinite(e) & (d + e > 0.0), e / (d + e), 0.0)
+    return 1.0 + weight * np.clip(t, 0.0, 1.0) ** exponent
+
+
+def _centre_array(world: World, penalty: PenaltyParams) -> tuple[NDArray[np.float64], float]:
+    """Padded flat centring multipliers of a world on a navigation map, and 1 (the least)."""
+    nav = world.navigation_map
+    distance = world.floor_distance
+    if nav is None or distance is None:
+        raise ParameterError(
+            "penalty 'centre' needs a NavigationMap (its medial axis and the robot's floor); "
+            "build one with clearnav.grid.navigation_map"
+        )
+    axis = medial_axis(nav)
+    out = padded_full(distance.shape, 1.0, np.float64)
+    interior(out, distance.shape)[...] = centre_multiplier(
+        distance - world.min_clearance, axis.distance_to_axis_cells,
+        weight=penalty.weight, exponent=penalty.penalty_exponent,
+    )  # fmt: skip
+    # Cells on the axis cost their length alone, so the unscaled heuristic is tight.
+    return out, 1.0
 
 
 def _penalty_array(distance: NDArray[np.float64], lam: float, base: float) -> NDArray[np.float64]:
