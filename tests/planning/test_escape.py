@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-from collections import deque
 
 import numpy as np
 import pytest
@@ -19,30 +18,12 @@ from clearnav.errors import (
 from clearnav.grid import ClearanceParams, OccupancyGrid, navigation_map
 from clearnav.grid.navmap import NavigationMap
 from clearnav.planning.escape import escape_cell
+from tests.support.oracles import brute_force_escape
 
 
 def _brute(nav: NavigationMap, x: int, y: int, bound_m: float) -> tuple[int, int] | None:
-    """The oracle: BFS by axis steps over free cells of the bound's square, then the nearest."""
-    res = nav.grid.resolution_m
-    r = math.floor(bound_m / res + 1e-9)
-    h, w = nav.grid.shape
-    inside = {(cx, cy) for cx in range(max(0, x - r), min(w, x + r + 1))
-              for cy in range(max(0, y - r), min(h, y + r + 1))}  # fmt: skip
-    seen = {(x, y)}
-    todo = deque([(x, y)])
-    while todo:
-        cx, cy = todo.popleft()
-        for nx, ny in ((cx + 1, cy), (cx - 1, cy), (cx, cy + 1), (cx, cy - 1)):
-            if (nx, ny) in inside and (nx, ny) not in seen and not nav.blocked[ny, nx]:
-                seen.add((nx, ny))
-                todo.append((nx, ny))
-    fits = [(math.hypot(cx - x, cy - y), cy, cx) for cx, cy in seen
-            if nav.floor_distance[cy, cx] >= nav.min_clearance_cells
-            and math.hypot(cx - x, cy - y) * res <= bound_m + 1e-9]  # fmt: skip
-    if not fits:
-        return None
-    _, cy, cx = min(fits)
-    return cx, cy
+    return brute_force_escape(nav.blocked, nav.floor_distance, nav.min_clearance_cells,
+                              nav.grid.resolution_m, (x, y), bound_m)  # fmt: skip
 
 
 @settings(max_examples=150, deadline=None)

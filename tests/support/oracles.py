@@ -203,3 +203,42 @@ def path_is_legal(
         if b not in {nb for nb, _ in moves(grid, a, connectivity, corner_cutting)}:
             return False
     return True
+
+
+# --- start and goal escape (clearnav.planning.escape) ------------------------------------
+
+
+def brute_force_escape(
+    blocked: NDArray[np.bool_],
+    floor_distance: NDArray[np.float64],
+    floor_cells: float,
+    resolution_m: float,
+    cell: Cell,
+    bound_m: float,
+) -> Cell | None:
+    """The nearest cell where the robot fits, reachable by axis steps over free cells.
+
+    A BFS over the free cells of the bound's square around ``cell``, then the nearest of
+    those with ``floor_distance >= floor_cells`` within ``bound_m`` (ties: lowest y, then
+    x); None when there is none.
+    """
+    x, y = cell
+    r = math.floor(bound_m / resolution_m + 1e-9)
+    h, w = blocked.shape
+    inside = {(cx, cy) for cx in range(max(0, x - r), min(w, x + r + 1))
+              for cy in range(max(0, y - r), min(h, y + r + 1))}  # fmt: skip
+    seen = {(x, y)}
+    todo = deque([(x, y)])
+    while todo:
+        cx, cy = todo.popleft()
+        for nx, ny in ((cx + 1, cy), (cx - 1, cy), (cx, cy + 1), (cx, cy - 1)):
+            if (nx, ny) in inside and (nx, ny) not in seen and not blocked[ny, nx]:
+                seen.add((nx, ny))
+                todo.append((nx, ny))
+    fits = [(math.hypot(cx - x, cy - y), cy, cx) for cx, cy in seen
+            if floor_distance[cy, cx] >= floor_cells
+            and math.hypot(cx - x, cy - y) * resolution_m <= bound_m + 1e-9]  # fmt: skip
+    if not fits:
+        return None
+    _, cy, cx = min(fits)
+    return cx, cy
