@@ -182,6 +182,12 @@ def test_the_bottleneck_report_finds_the_door_and_its_width(
     assert tightest["clearance_m"] == pytest.approx(0.175) and tightest["cell"] == [30, 20]
 
 
+def test_no_bottlenecks_skips_the_report(capsys: pytest.CaptureFixture[str], door: Path) -> None:
+    code, data, _ = _plan(capsys, str(door), *ROBOT, "--start", "10", "20", "--goal", "50", "20",
+                          "--no-bottlenecks")  # fmt: skip
+    assert code == 0 and data["bottlenecks"] is None
+
+
 def test_the_bottleneck_block_of_the_text(capsys: pytest.CaptureFixture[str], door: Path) -> None:
     assert main(["plan", str(door), *ROBOT, "--start", "10", "20", "--goal", "50", "20"]) == 0
     out = capsys.readouterr().out

@@ -109,6 +109,12 @@ def register(sub: Any) -> None:
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--plot", type=Path, default=None, metavar="FILE.png",
                    help="write a figure of the map, its clearance and the path")  # fmt: skip
+    # The medial axis costs more than the search on a large map the first time (0.25 s on
+    # a 1169 x 1026 SLAM map, against 0.19 s for its distance maps and A*): a script
+    # running many one-shot plans may skip it.
+    p.add_argument("--no-bottlenecks", dest="bottlenecks", action="store_false",
+                   help="skip the report of the narrow passages the path goes through (the "
+                   "medial axis of the map; JSON bottlenecks: null)")  # fmt: skip
     add_memory_flags(p)
     add_quiet_flag(p)
     mark_parser(p)
@@ -308,7 +314,7 @@ def plan_from_args(
                     smoothed = smooth_path(result, nav, config.smoothing,
                                            keep_min_clearance=seeks_clearance(config.search, config.penalty))  # fmt: skip
             report = None
-            if result.found:
+            if result.found and getattr(args, "bottlenecks", True):
                 with lines.waiting("bottlenecks (medial axis)"):
                     report = plan_bottlenecks(nav, result.path_cells,
                                               max_width_m=bottleneck_width_m(nav))  # fmt: skip
