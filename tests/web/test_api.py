@@ -139,7 +139,7 @@ def test_clearance_heat_map_same_size_blocked_black(client: TestClient) -> None:
 def test_schema_is_generated_from_the_parameter_classes_and_registries(client: TestClient) -> None:
     s = client.get("/api/schema").json()
     assert set(s["groups"]) == {"search", "penalty", "smoothing", "clearance", "robot", "metrics",
-                                "controller", "simulation"}  # fmt: skip
+                                "escape", "controller", "simulation"}  # fmt: skip
     for group, cls in GROUPS.items():
         assert [p["name"] for p in s["groups"][group]] == [p.public for p in specs(cls)]
     lam = next(p for p in s["groups"]["penalty"] if p["name"] == "lambda")
@@ -168,6 +168,32 @@ def test_plan_is_clearnav_plan_json(
     cli = cli_json(capsys, ["plan", "scenario:open-world", "--start", "-8.9", "-8.9", "--goal",
                             "9.1", "9.1", "--world", "--json", *flags])  # fmt: skip
     assert without(r.json(), REPLANNED) == without(cli, REPLANNED)
+
+
+def test_a_start_inside_the_floor_escapes_and_the_answer_carries_the_bottlenecks(
+    client: TestClient, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # (-7.9, -9.9) is the centre of a cell on the map's bottom edge (a wall): 0.1 m from it.
+    body = {"map": "scenario:open-world", "start": [-7.9, -9.9], "goal": [9.1, 9.1]}
+    r = client.post("/api/plan", json={**body, "params": {}})
+    assert r.status_code == 400 and "--escape-start moves it" in r.json()["error"]
+    r = client.post("/api/plan", json={**body, "params": {"escape_start": True}})
+    assert r.status_code == 200
+    answer = r.json()
+    cli = cli_json(capsys, ["plan", "scenario:open-world", "--start", "-7.9", "-9.9", "--goal",
+                            "9.1", "9.1", "--world", "--json", "--escape-start"])  # fmt: skip
+    assert without(answer, REPLANNED) == without(cli, REPLANNED)
+    moved = answer["escape"]["start"]
+    assert moved["original_world"] == pytest.approx([-7.9, -9.9])
+    assert moved["world"] == pytest.approx(answer["path_world"][0])
+    assert moved["moved_m"] > 0 and "below the robot's floor of 0.3 m" in moved["reason"]
+    report = answer["bottlenecks"]
+    assert set(report) == {"max_width_m", "crossings", "tightest"}
+    assert report["tightest"]["clearance_m"] >= 0.3 - 1e-9  # the floor holds along the path
+    # Out of the bound: the command's refusal, naming it.
+    r = client.post("/api/plan", json={**body, "params": {"escape_start": True,
+                                                          "escape_distance": 0.05}})  # fmt: skip
+    assert r.status_code == 400 and "no cell within 0.05 m" in r.json()["error"]
 
 
 def test_plan_in_cells_is_the_cli_without_world(

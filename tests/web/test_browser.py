@@ -262,3 +262,37 @@ def test_a_smoothed_path_is_drawn_over_its_grid_path(
     assert page.evaluate("() => clearnav.request(2).params.smooth") == "elastic"
     # Drawn in the card's colour at full strength; the grid path under it is faint.
     assert_path_drawn(page, smoothed, [astar["path_world"]], COLOURS[2])
+
+
+def test_a_moved_start_and_the_paths_bottlenecks_are_shown(
+    page: Page, live_server: str, artifacts: Path
+) -> None:
+    # (-7.9, -9.9): a cell on the map's bottom edge, 0.1 m from it; the floor is 0.3 m.
+    open_page(page, live_server)
+    place_start_goal(page, (-7.9, -9.9), GOAL)
+    settle(page)
+    expect(page.get_by_test_id("metrics-1").locator("td[data-key=status]")).to_have_text("error")
+    expect(page.get_by_test_id("error")).to_contain_text("--escape-start")
+    page.locator("[data-testid=card-1] details.more summary").click()
+    page.get_by_test_id("card-1-escape_start").check()
+    settle(page)
+    page.screenshot(path=str(artifacts / "08-escaped-start.png"))
+    body = {"map": OPEN_WORLD, "start": page_pose(page, "start"), "goal": page_pose(page, "goal"),
+            "params": {"escape_start": True}}  # fmt: skip
+    answer = api_plan(live_server, body).json()
+    moved = answer["escape"]["start"]
+    state = page.get_by_test_id("card-1").locator(".card-state")
+    expect(state).to_contain_text(f"Start moved {moved['moved_m']:.2f} m")
+    expect(state).to_contain_text("below the robot's floor of 0.3 m")
+    expect(state).to_contain_text(
+        f"Tightest point: {answer['bottlenecks']['tightest']['clearance_m']:.3f} m"
+    )
+    # The moved start: a dot in the card's colour, over the S marker.
+    x, y = np.round(canvas_xy(page, *moved["world"])).astype(int)
+    rgba = page.evaluate(
+        """([x, y]) => Array.from(document.querySelector('[data-testid=map]')
+             .getContext('2d').getImageData(x - 1, y - 1, 3, 3).data)""",
+        [int(x), int(y)],
+    )
+    pixels = {tuple(rgba[i : i + 3]) for i in range(0, len(rgba), 4)}
+    assert COLOURS[1] in pixels, pixels

@@ -13,7 +13,14 @@ from clearnav.cli._common import json_safe
 from clearnav.control import CONTROLLER_FLAGS, ControllerChoice
 from clearnav.grid.navmap import ClearanceParams
 from clearnav.params import ParamSpec, specs
-from clearnav.planning import PLANNERS, MetricsParams, PenaltyParams, SearchParams, SmoothingParams
+from clearnav.planning import (
+    PLANNERS,
+    EscapeParams,
+    MetricsParams,
+    PenaltyParams,
+    SearchParams,
+    SmoothingParams,
+)
 from clearnav.robot.params import RobotParams
 from clearnav.sim import SimParams
 from clearnav.web._queries import schema_names
@@ -27,6 +34,7 @@ GROUPS: dict[str, type] = {
     "clearance": ClearanceParams,
     "robot": RobotParams,
     "metrics": MetricsParams,
+    "escape": EscapeParams,
     "controller": ControllerChoice,
     "simulation": SimParams,
 }

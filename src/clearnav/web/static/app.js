@@ -256,6 +256,59 @@
     ctx.restore();
   }
 
+  // A start or goal the planner moved out of the robot's clearance floor: a dashed line from where
+  // it was asked for (under the S or G marker) to where the path starts or ends (a dot in the card's
+  // colour, drawn over the markers so that a short move still shows).
+  function drawEscapes(escape, colour) {
+    for (const e of Object.values(escape || {})) {
+      const [ax, ay] = toPx(e.original_world[0], e.original_world[1]);
+      const [bx, by] = toPx(e.world[0], e.world[1]);
+      ctx.save();
+      ctx.strokeStyle = colour;
+      ctx.lineWidth = 2;
+      ctx.setLineDash([4, 3]);
+      ctx.beginPath();
+      ctx.moveTo(ax, ay);
+      ctx.lineTo(bx, by);
+      ctx.stroke();
+      ctx.setLineDash([]);
+      ctx.fillStyle = colour;
+      ctx.strokeStyle = "#fff";
+      ctx.lineWidth = 1.5;
+      ctx.beginPath();
+      ctx.arc(bx, by, 4.5, 0, 2 * Math.PI);
+      ctx.fill();
+      ctx.stroke();
+      ctx.restore();
+    }
+  }
+
+  // The narrow passages a path goes through: each narrowest point circled, "N: width m" beside it,
+  // blue where the robot fits and vermillion where it does not (the figures' colours).
+  function drawBottlenecks(report) {
+    if (!report) return;
+    for (const c of report.crossings || []) {
+      const [px, py] = toPx(c.world[0], c.world[1]);
+      const colour = c.fits ? "#0072B2" : "#D55E00";
+      ctx.save();
+      ctx.strokeStyle = colour;
+      ctx.lineWidth = 2;
+      ctx.beginPath();
+      ctx.arc(px, py, 7, 0, 2 * Math.PI);
+      ctx.stroke();
+      ctx.font = "bold 11px 'DejaVu Sans', sans-serif";
+      ctx.textAlign = "left";
+      ctx.textBaseline = "bottom";
+      ctx.lineWidth = 3;
+      ctx.strokeStyle = "#fff";
+      const text = `${c.number}: ${c.width_m.toFixed(2)} m`;
+      ctx.strokeText(text, px + 8, py - 4);
+      ctx.fillStyle = colour;
+      ctx.fillText(text, px + 8, py - 4);
+      ctx.restore();
+    }
+  }
+
   function drawRobot() {
     const sim = state.sim;
     if (!sim) return;
@@ -318,10 +371,12 @@
       } else if (card.result.path_world) {
         drawPath(card.result.path_world, card.colour, 3);
       }
+      drawBottlenecks(card.result.bottlenecks);
     }
     drawRobot();
     if (state.start) drawPose(state.start, "S");
     if (state.goal) drawPose(state.goal, "G");
+    for (const card of state.cards) if (card.result) drawEscapes(card.result.escape, card.colour);
     drawScaleBar();
   }
 
@@ -662,7 +717,9 @@
       card.result = result;
       card.error = null;
       const found = result.status === "found";
-      setCardState(card, "done", found ? "" : `No path: ${result.status.replace(/_/g, " ")}.`);
+      const notes = [...escapeNotes(result), ...(found ? bottleneckNotes(result) : [])];
+      setCardState(card, "done", [found ? "" : `No path: ${result.status.replace(/_/g, " ")}.`, ...notes]
+        .filter(Boolean).join(" "));
       setError(`card-${card.id}`, null);
     } catch (err) {
       if (err.name === "AbortError" || seq !== card.seq) return;
@@ -678,6 +735,26 @@
     }
     renderMetrics();
     draw();
+  }
+
+  // The card's own lines: where an endpoint was moved and why, and the passages on the path.
+  function escapeNotes(result) {
+    return Object.entries(result.escape || {}).map(([name, e]) => {
+      const at = (p) => `(${p[0].toFixed(2)}, ${p[1].toFixed(2)})`;
+      const what = name.charAt(0).toUpperCase() + name.slice(1);
+      return `${what} moved ${e.moved_m.toFixed(2)} m from ${at(e.original_world)} to ${at(e.world)}: ${e.reason}.`;
+    });
+  }
+
+  function bottleneckNotes(result) {
+    const b = result.bottlenecks;
+    if (!b) return [];
+    const passages = (b.crossings || []).map((c) =>
+      `${c.number}: ${c.width_m.toFixed(2)} m wide${c.fits ? "" : " (the robot does not fit)"}, the path keeps ${c.path_clearance_m.toFixed(3)} m`);
+    const head = passages.length
+      ? `Narrow passages on the path: ${passages.join("; ")}.`
+      : `No passage narrower than ${b.max_width_m.toFixed(2)} m on the path.`;
+    return [`${head} Tightest point: ${b.tightest.clearance_m.toFixed(3)} m to obstacle edges.`];
   }
 
   // ---------- results ----------
