@@ -52,6 +52,7 @@ from clearnav.grid.navmap import ClearanceParams
 from clearnav.params import ParamSpec, check, param, specs
 from clearnav.planning.escape import EscapeParams
 from clearnav.planning.params import PenaltyParams, SearchParams
+from clearnav.planning.replan import ReplanParams
 from clearnav.planning.smoothing import SmoothingParams
 from clearnav.robot.params import DiffDriveLimits, RobotParams
 from clearnav.sim.run import SimParams
@@ -277,6 +278,7 @@ PLANNER = NodeInterface(
         # A robot that drifted into its inflation must still be able to leave: the node
         # escapes its start by default, its goal only when asked (as the command line).
         ParamGroup(EscapeParams, defaults=(("escape_start", True),)),
+        ParamGroup(ReplanParams),
     ),
 )
 FOLLOWER = NodeInterface(

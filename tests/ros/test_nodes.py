@@ -266,6 +266,9 @@ def test_invalid_parameter_refused_valid_one_changes_the_next_plan(system: Syste
     refused = set_params(Parameter("max_expansions", value=-3))
     assert not refused.successful and "max_expansions must be >= 1" in refused.reason
     try:
+        # λ = 0 and any shortest path: on this map the clearance tie-break alone finds
+        # the λ = 8 path (it is among the shortest), so it would not show the change.
+        assert set_params(Parameter("tie_break", value="none")).successful
         assert set_params(Parameter("lambda", value=0.0)).successful
         system.initial_pose(*START)
         got = msg_to_path(system.goal(*GOAL))
@@ -281,6 +284,7 @@ def test_invalid_parameter_refused_valid_one_changes_the_next_plan(system: Syste
         )
     finally:
         assert set_params(Parameter("lambda", value=8.0)).successful
+        assert set_params(Parameter("tie_break", value="clearance")).successful
 
 
 def test_map_server_refuses_a_missing_file(system: System) -> None:
@@ -323,7 +327,61 @@ def test_smooth_parameter_publishes_the_core_smoothed_path(system: System) -> No
         assert set_smooth("none").successful
 
 
+def _set_hysteresis(system: System, value: float) -> None:
+    client = AsyncParameterClient(system.probe, PLANNER.name)
+    assert system.spin_until(client.services_are_ready), "no parameter services"
+    future = client.set_parameters([Parameter("replan_hysteresis", value=value)])
+    assert system.spin_until(future.done)
+    assert all(r.successful for r in future.result().results)
+
+
+def test_a_new_map_keeps_the_path_unless_it_broke_and_counts_the_flips(system: System) -> None:
+    system.initial_pose(*START)
+    first = msg_to_path(system.goal(*GOAL))
+    keeper = system.planner.keeper
+    assert keeper is not None
+    replans, replacements = keeper.replans, keeper.replacements
+    original = load_map(MAP)
+    publisher = system.probe.create_publisher(OccupancyGridMsg, "/map", topic_qos("/map"))
+    try:
+        assert system.spin_until(lambda: publisher.get_subscription_count() > 0)
+        # A box far from the route: the path still holds and a new one is not 5 % cheaper.
+        occupied = np.array(original.occupied)
+        x, y = original.world_to_cell(0.8, 0.8)
+        occupied[y - 1 : y + 1, x - 1 : x + 1] = True
+        far = replace(original, occupied=occupied)
+        kept = msg_to_path(system.next_path(
+            lambda: publisher.publish(grid_to_msg(TYPES, far, frame_id="map"))))  # fmt: skip
+        assert system.planner.keeper is keeper  # the same planner, its map updated
+        assert keeper.replans == replans + 1 and keeper.replacements == replacements
+        np.testing.assert_allclose(kept, first, atol=1e-9)
+        # A box on the route, in the right room: the path broke and is replaced.
+        on = first[int(len(first) * 0.85)]
+        occupied = np.array(far.occupied)
+        x, y = original.world_to_cell(*on)
+        occupied[y - 2 : y + 2, x - 2 : x + 2] = True
+        blocked = replace(original, occupied=occupied)
+        got = msg_to_path(system.next_path(
+            lambda: publisher.publish(grid_to_msg(TYPES, blocked, frame_id="map"))))  # fmt: skip
+        assert keeper.replans == replans + 2 and keeper.replacements == replacements + 1
+        nav = navigation_map(blocked, ClearanceParams(), robot_radius_m=0.2)
+        cells = np.array([blocked.world_to_cell(px, py) for px, py in got])
+        assert nav.passable[cells[:, 1], cells[:, 0]].all(), "a path cell below the floor"
+        assert keeper.flips <= keeper.replacements
+    finally:
+        system.next_path(lambda: publisher.publish(grid_to_msg(TYPES, original, frame_id="map")))
+        system.probe.destroy_publisher(publisher)
+
+
 def test_a_new_map_of_the_same_geometry_repairs_the_planners_goal_field(system: System) -> None:
+    _set_hysteresis(system, 0.0)  # every replan publishes the new plan, as this test compares
+    try:
+        _the_goal_field_is_repaired(system)
+    finally:
+        _set_hysteresis(system, 0.05)
+
+
+def _the_goal_field_is_repaired(system: System) -> None:
     system.initial_pose(*START)
     system.goal(*GOAL)
     system.initial_pose(START[0] + 0.1, START[1])  # the second query to the goal: its field

@@ -72,6 +72,12 @@ clearnav_planner:
     escape_goal: false
     # the farthest an escaped start or goal may move, between cell centres [m] (> 0); default: 0.5
     escape_distance: 0.5
+    # keep the current path unless the new one is cheaper by this fraction of the rest of the current one's cost (0: always take the new plan); an invalid path is always replaced (in [0, 1)); default: 0.05
+    replan_hysteresis: 0.05
+    # the robot is still on its path within this distance of it (a straight bridge joins it back); farther, the path is replaced [m] (in [0, 1e+06]); default: 0.3
+    rejoin_distance: 0.3
+    # a replacement counts as a path flip when the new path runs farther than this from the rest of the old one (Hausdorff distance) [m] (in (0, 1e+06]); default: 0.5
+    flip_distance: 0.5
 
 clearnav_follower:
   ros__parameters:

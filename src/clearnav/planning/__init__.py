@@ -27,6 +27,7 @@ from clearnav.planning.params import (
     SearchParams,
 )
 from clearnav.planning.registry import PLANNERS, GridPlanner, PlannerInfo, plan
+from clearnav.planning.replan import PathKeeper, ReplanDecision, ReplanParams
 from clearnav.planning.result import PlanResult, PlanStatus
 from clearnav.planning.search import (
     MapUpdate,
@@ -65,6 +66,7 @@ __all__ = [
     "InflationFit",
     "MapUpdate",
     "MetricsParams",
+    "PathKeeper",
     "PathMetrics",
     "PathShape",
     "PenaltyMode",
@@ -73,6 +75,8 @@ __all__ = [
     "PlanStatus",
     "PlannerInfo",
     "PlannerName",
+    "ReplanDecision",
+    "ReplanParams",
     "SearchParams",
     "SmoothMode",
     "SmoothedPath",

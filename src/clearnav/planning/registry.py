@@ -9,6 +9,7 @@ legal for the robot as Clearance A*'s.
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, replace
@@ -504,6 +505,73 @@ class GridPlanner:
             if not value:
                 unknown[xy[:, 1], xy[:, 0]] = False
         return self.update_map(replace(grid, occupied=occupied, unknown=unknown))
+
+    def path_cost(self, path_cells: ArrayLike) -> float:
+        """What a path of cells costs on this planner's map and cost model; +inf if illegal.
+
+        The cost the planner's own results report: each step its length (1 or
+        √2) × the multiplier of the cell it enters (the penalty's; 1 for uniform
+        costs, the priority penalty and the tie-break, whose second cost breaks
+        ties only). A path is illegal when a cell is not passable (blocked, below
+        the floor, outside the map), a step is not one move of the planner's
+        neighbourhood, or a diagonal step passes a cell it may not (no corner
+        cutting); it then costs +inf, so a replan can tell a path that has
+        become invalid (:class:`~clearnav.planning.replan.PathKeeper`).
+
+        Parameters
+        ----------
+        path_cells : (N, 2) int array-like
+            ``[x, y]`` cells, start first (N >= 1; one cell costs 0).
+
+        Returns
+        -------
+        float
+            The cost, or +inf.
+
+        Raises
+        ------
+        ParameterError
+            ``path_cells`` is not (N, 2) integers, or empty.
+
+        Examples
+        --------
+        >>> planner = GridPlanner(np.zeros((3, 3), dtype=bool), "astar")
+        >>> round(planner.path_cost([[0, 0], [1, 1], [2, 1]]), 4), planner.path_cost([[0, 0], [2, 0]])
+        (2.4142, inf)
+        """
+        p = self._prepared
+        arr = np.asarray(path_cells)
+        if (arr.ndim != 2 or arr.shape[1] != 2 or arr.shape[0] == 0
+                or not np.issubdtype(arr.dtype, np.integer)):  # fmt: skip
+            raise ParameterError(
+                f"path_cells must be (N, 2) integer cells [x, y] with N >= 1, got shape "
+                f"{arr.shape} of {arr.dtype}"
+            )
+        xy = arr.astype(np.int64)
+        width, height = p.size
+        inside = (xy[:, 0] >= 0) & (xy[:, 0] < width) & (xy[:, 1] >= 0) & (xy[:, 1] < height)
+        if not inside.all():
+            return math.inf
+        width_p = width + 2
+        cells = (xy[:, 1] + 1) * width_p + (xy[:, 0] + 1)
+        if not p.passable[cells].all():
+            return math.inf
+        if cells.shape[0] == 1:
+            return 0.0
+        step = np.diff(xy, axis=0)
+        pairs = zip(p.nb.move_dx.tolist(), p.nb.move_dy.tolist(), strict=True)
+        moves = {(dx, dy): k for k, (dx, dy) in enumerate(pairs)}
+        k = np.array([moves.get((int(dx), int(dy)), -1) for dx, dy in step], dtype=np.int64)
+        if (k < 0).any():
+            return math.inf
+        frm = cells[:-1]
+        ca, cb = p.nb.corner_a[k], p.nb.corner_b[k]
+        guarded = ca != 0
+        if guarded.any() and not (p.passable[frm[guarded] + ca[guarded]].all()
+                                  and p.passable[frm[guarded] + cb[guarded]].all()):  # fmt: skip
+            return math.inf
+        mult = p.step_mult[cells[1:]] if p.step_mult.shape[0] else 1.0
+        return float(np.sum(p.nb.step_len[k] * mult))
 
     def plan(
         self,

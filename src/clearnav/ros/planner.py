@@ -24,6 +24,11 @@ by default); the move and its reason are logged as a warning and the path starts
 there. A goal is moved alike only with ``escape_goal``. An occupied start, or one
 with no such cell within the bound, is refused with the reason.
 
+A replan to the same goal (a new /map, a new /initialpose) keeps the path being
+followed unless it has become invalid on the new map, the robot left it, or the
+new plan is cheaper by ``replan_hysteresis`` (:class:`~clearnav.planning.replan.PathKeeper`);
+each replacement is logged, and ``keeper.flips`` counts the route changes.
+
 A request that cannot be served (a pose in another frame than ``map``, a NaN
 pose, a goal outside the map or where the robot does not fit, no path, no map
 yet) is an error in the log with the reason and an empty Path, which clears
@@ -34,14 +39,15 @@ previous map.
 Parameters: :class:`~clearnav.planning.SearchParams`,
 :class:`~clearnav.planning.PenaltyParams`, :class:`~clearnav.planning.SmoothingParams`
 (``smooth``: the published path is the smoothed one), :class:`~clearnav.grid.ClearanceParams`
-``robot_radius`` and :class:`~clearnav.planning.EscapeParams`
-(:mod:`clearnav.ros_interface`); an update takes effect at the next plan.
+``robot_radius``, :class:`~clearnav.planning.EscapeParams` and
+:class:`~clearnav.planning.replan.ReplanParams` (:mod:`clearnav.ros_interface`); an update takes effect at the next plan.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -60,6 +66,7 @@ from clearnav.messages import clearance_to_msg, msg_to_grid, path_to_msg, pose_t
 from clearnav.planning.escape import Escape, EscapeParams, escape_cell
 from clearnav.planning.params import PenaltyParams, SearchParams
 from clearnav.planning.registry import GridPlanner, plan
+from clearnav.planning.replan import PathKeeper, ReplanParams
 from clearnav.planning.result import PlanResult
 from clearnav.planning.search import MapUpdate
 from clearnav.planning.smoothing import SmoothingParams, seeks_clearance, smooth_path
@@ -98,6 +105,8 @@ class Planner(Node):
         self._goal: tuple[float, float] | None = None
         self._waiting = False  # a goal that waits for its first start
         self.plans = 0  # published plans, found or not (for tests and logs)
+        # The path being followed between replans of one goal (hysteresis, flips).
+        self.keeper: PathKeeper | None = None
         # The endpoints the last plan moved out of the floor, by name (for tests and logs).
         self.last_escapes: dict[str, Escape] = {}
         self._path_pub = self.create_publisher(
@@ -236,6 +245,33 @@ class Planner(Node):
             self.last_map_update = None
         return self._planner.plan(s, g, max_expansions=search.max_expansions)
 
+    def _kept(self, result: PlanResult) -> PlanResult:
+        """``result``, or the path being followed when the keeper keeps it."""
+        planner = self._planner
+        assert planner is not None  # plan_world checks it
+        params = self._params.get(ReplanParams)
+        if (
+            self.keeper is None
+            or self.keeper.planner is not planner
+            or self.keeper.params != params
+        ):
+            self.keeper = PathKeeper(planner, params)
+        cells = result.path_cells
+        d = self.keeper.update(tuple(cells[0]), tuple(cells[-1]), result=result)
+        if d.reason in ("first", "goal"):
+            return result
+        if d.replaced:
+            self.get_logger().info(
+                f"path replaced ({d.reason}): {d.distance_m:.2f} m from the old route"
+                + (f", a flip ({self.keeper.flips} so far)" if d.flip else "")
+            )
+            return result
+        grid = planner.grid
+        world = np.array([grid.cell_to_world(int(x), int(y)) for x, y in d.path_cells])
+        length = float(np.sum(np.hypot(*np.diff(d.path_cells, axis=0).T)))
+        return replace(result, path_cells=d.path_cells, path_world_m=world, cost=d.kept_cost,
+                       length_cells=length, length_m=length * grid.resolution_m)  # fmt: skip
+
     def _escaped(
         self, nav: NavigationMap, cell: tuple[int, int], name: str, wanted: bool, bound_m: float
     ) -> tuple[int, int]:
@@ -253,10 +289,18 @@ class Planner(Node):
         return e.cell
 
     def plan_world(
-        self, start: tuple[float, float], goal: tuple[float, float]
+        self, start: tuple[float, float], goal: tuple[float, float], *, keep: bool = False
     ) -> NDArray[np.float64]:
-        """The path (N, 2) in metres, or PlanRefusedError/ClearnavError saying why there is none."""
+        """The path (N, 2) in metres, or PlanRefusedError/ClearnavError saying why there is none.
+
+        With ``keep`` (the topics' replans, not the service) the path being
+        followed is kept unless it became invalid or the new plan is cheaper by
+        ``replan_hysteresis`` (:class:`~clearnav.planning.replan.PathKeeper`; its
+        ``flips`` count the route changes).
+        """
         result = self.plan_cells(start, goal)
+        if keep and result.found and self._planner is not None:
+            result = self._kept(result)
         if not result.found:
             raise PlanRefusedError(
                 f"the search ended with {result.status.value} after {result.expansions} expansions"
@@ -281,7 +325,7 @@ class Planner(Node):
             )
             return
         try:
-            path = self.plan_world(self._start, self._goal)
+            path = self.plan_world(self._start, self._goal, keep=True)
         except (PlanRefusedError, ClearnavError) as exc:
             self._refuse(f"{_fmt(self._start)} -> {_fmt(self._goal)}: {exc}")
             return
