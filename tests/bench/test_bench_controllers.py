@@ -21,12 +21,19 @@ def test_clearance_plans_are_followed_without_contact() -> None:
     for r in rows:
         assert r.outcome == "reached" and r.contacts == 0, r
         assert r.min_margin_m > 0.0
-    # Without the safety margin A*'s shortest paths graze the floor at corners, which
-    # the controllers cut: contacts (or, for the regulated one, a stop short).
-    bare = controller_table(["corridor"], planners=["astar"],
+    # Without the safety margin any shortest path (tie_break="none") grazes the floor at
+    # corners, which the controllers cut: contacts (or, for the regulated one, a stop).
+    bare = controller_table(["corridor"], planners=["astar"], tie_break="none",
                             clearance=ClearanceParams(safety_margin_m=0.0))  # fmt: skip
     assert all(r.contacts > 0 for r in bare if r.controller != "regulated")
     assert all(r.contacts == 0 for r in bare if r.controller == "regulated")
+    # The clearance tie-break's shortest path keeps the middle of the corridor: no
+    # contact for any controller, a third of a metre to spare, at the same length.
+    clear = controller_table(["corridor"], planners=["astar"],
+                             clearance=ClearanceParams(safety_margin_m=0.0))  # fmt: skip
+    assert all(r.outcome == "reached" and r.contacts == 0 for r in clear)
+    assert min(r.min_margin_m for r in clear) > 0.3
+    assert {r.plan_length_m for r in clear} == {r.plan_length_m for r in bare}
 
 
 def test_runs_are_deterministic() -> None:
@@ -83,6 +90,7 @@ def test_controller_parameters_and_the_goal_tolerance_reach_the_runs(
     argv = ["bench", "controllers", "--scenarios", "shortcut", "--planners", "astar",
             "--controllers", "pure-pursuit", "--json"]  # fmt: skip
     assert main([*argv, "--goal-tolerance", "0.6"]) == 0
-    assert json.loads(capsys.readouterr().out)[0]["time_s"] == loose[0].time_s
+    # JSON keeps 12 significant digits.
+    assert json.loads(capsys.readouterr().out)[0]["time_s"] == pytest.approx(loose[0].time_s)
     assert main([*argv, "--pure-pursuit-desired-speed-mps", "0.3"]) == 0
     assert json.loads(capsys.readouterr().out)[0]["time_s"] > 1.5 * default[0].time_s

@@ -83,8 +83,10 @@ def test_clearnav_mode_adds_lambda_8_and_really_detours(capsys: pytest.CaptureFi
     assert lambdas == {None, 2.0, 6.0, 8.0, 10.0}
     ow = {r["lambda"]: r for r in rows if r["scenario"] == "open-world"}
     assert ow[8.0]["penalty"] == "path"
-    # The map edge is a wall by default, so no path gains clearance along it: +4.2 cells.
-    assert ow[8.0]["mean_clearance"] > ow[None]["mean_clearance"] + 3.5
+    # The map edge is a wall by default, so no path gains clearance along it. A*'s own
+    # clearance tie-break already takes the clearest shortest path (7.4 cells against 4.5
+    # for any shortest one); the penalty's detour adds 1.4 cells more.
+    assert ow[8.0]["mean_clearance"] > ow[None]["mean_clearance"] + 1.0
     assert ow[8.0]["d_length"] > 1.0  # the path-cost penalty moves the path, unlike the paper's
 
 
@@ -108,10 +110,14 @@ def test_scenarios_table_on_the_clearance_scenarios(capsys: pytest.CaptureFixtur
         plain = by[(name, "astar", None)]
         safe = by[(name, "clearance-astar", "path")]
         assert plain["status"] == safe["status"] == "found"
-        assert safe["mean_clearance_m"] > plain["mean_clearance_m"]
+        # In the corridor A*'s clearance tie-break already finds the penalty's path.
+        assert safe["mean_clearance_m"] >= plain["mean_clearance_m"]
         assert safe["min_clearance_m"] >= plain["min_clearance_m"]
         # The 0.2 m robot + 0.1 m margin to obstacle edges: >= 0.35 m between centres.
         assert plain["min_clearance_m"] >= 0.35 - 1e-9
+    for name in ("shortcut", "doorway"):
+        assert (by[(name, "clearance-astar", "path")]["mean_clearance_m"]
+                > by[(name, "astar", None)]["mean_clearance_m"])  # fmt: skip
     # The narrow slot: A* squeezes through it, the path penalty goes round.
     assert by[("shortcut", "astar", None)]["min_clearance_m"] < 0.4
     assert by[("shortcut", "clearance-astar", "path")]["min_clearance_m"] > 0.5

@@ -132,11 +132,11 @@ def test_json_has_the_planned_path_and_on_request_the_trajectory(
 def test_a_collision_says_why_the_margin_is_not_negative(
     capsys: pytest.CaptureFixture[str],
 ) -> None:
-    # A* at the bare floor (no safety margin) grazes the corridor's corners; the paper's
-    # follower cuts them and touches.
+    # Any shortest path at the bare floor (no safety margin, no clearance tie-break)
+    # grazes the corridor's corners; the paper's follower cuts them and touches.
     code, out, _ = run(capsys, "simulate", "scenario:corridor", "--world", "--start", "1", "5.2",
                        "--goal", "13", "0.8", "--planner", "astar", "--safety-margin", "0",
-                       "--controller", "paper")  # fmt: skip
+                       "--tie-break", "none", "--controller", "paper")  # fmt: skip
     assert code == 1 and ": collided" in out
     assert "each step into an obstacle was refused" in out
 

@@ -34,6 +34,7 @@ from clearnav.planning import (
     PenaltyParams,
     PlannerName,
     SearchParams,
+    TieBreak,
     path_metrics,
     plan,
 )
@@ -77,6 +78,7 @@ def controller_table(
     *,
     planners: Sequence[str] = PLANNER_NAMES,
     weight: float = PenaltyParams().weight,
+    tie_break: TieBreak = SearchParams.tie_break,
     controllers: Sequence[str] | None = None,
     robot_radius_m: float | None = None,
     clearance: ClearanceParams | None = None,
@@ -96,6 +98,8 @@ def controller_table(
         Names from :data:`~clearnav.planning.PLANNERS`.
     weight : float, default 8.0
         λ of the planners that take a penalty (the path penalty), 0 to 1e6.
+    tie_break : {"clearance", "none"}, default "clearance"
+        A*'s choice among equally short paths (:class:`~clearnav.planning.SearchParams`).
     controllers : sequence of str, optional
         Names from :data:`~clearnav.control.CONTROLLERS`; None or empty (the
         default) for all four.
@@ -159,7 +163,8 @@ def controller_table(
         radius = robot_radius_m or s.robot_radius_m or RobotParams().robot_radius_m
         nav = navigation_map(s.grid, clearance, robot_radius_m=radius)
         for planner in chosen_planners:
-            rows += _planner_rows(nav, name, planner, penalty, settings, params, traces)
+            search = SearchParams(planner=planner, tie_break=tie_break)
+            rows += _planner_rows(nav, name, search, penalty, settings, params, traces)
             done += len(chosen)
             if progress is not None:
                 progress(done, total)
@@ -201,19 +206,19 @@ class _PlanFacts:
 def _planner_rows(
     nav: NavigationMap,
     scenario: str,
-    planner: PlannerName,
+    search: SearchParams,
     penalty: PenaltyParams,
     controllers: Mapping[str, Mapping[str, Any]],
     params: SimParams,
     traces: dict[tuple[str, str, str], SimTrace] | None,
 ) -> list[ControllerRow]:
     """One planner's plan on one scenario, followed by every controller."""
+    planner = search.planner
     s = get_scenario(scenario)
     weight = penalty.weight if PLANNERS[planner].penalty else None
     nan = math.nan
     try:
-        result = plan(nav, s.start_cell, s.goal_cell, search=SearchParams(planner=planner),
-                      penalty=penalty)  # fmt: skip
+        result = plan(nav, s.start_cell, s.goal_cell, search=search, penalty=penalty)
     except RequestError:
         # The robot does not fit at the start (or the goal): a row per controller says so.
         facts = _PlanFacts(scenario, planner, weight, nan, nan, nav.robot_radius_m)

@@ -21,10 +21,12 @@ from clearnav.planning.metrics import PAPER_SAFE_CELLS, MetricsParams, PathMetri
 from clearnav.planning.params import (
     PENALTY_MODES,
     PLANNER_NAMES,
+    TIE_BREAKS,
     PenaltyMode,
     PenaltyParams,
     PlannerName,
     SearchParams,
+    TieBreak,
 )
 from clearnav.planning.registry import PLANNERS, GridPlanner, PlannerInfo, plan
 from clearnav.planning.replan import PathKeeper, ReplanDecision, ReplanParams
@@ -58,6 +60,7 @@ __all__ = [
     "PLANNERS",
     "PLANNER_NAMES",
     "SMOOTH_MODES",
+    "TIE_BREAKS",
     "Connectivity",
     "Escape",
     "EscapeParams",
@@ -81,6 +84,7 @@ __all__ = [
     "SmoothMode",
     "SmoothedPath",
     "SmoothingParams",
+    "TieBreak",
     "astar",
     "bfs",
     "clearance_astar",
