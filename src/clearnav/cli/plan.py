@@ -45,12 +45,14 @@ from clearnav.planning import (
     PLANNERS,
     Escape,
     EscapeParams,
+    InflationFit,
     MetricsParams,
     PathMetrics,
     PenaltyParams,
     PlanResult,
     SearchParams,
     escape_cell,
+    fit_inflation,
     path_metrics,
     plan,
     warm_up,
@@ -150,6 +152,8 @@ class PlanOutcome:
     escapes: dict[str, Escape] = field(default_factory=dict)
     # The passages the found path goes through and its tightest point (None: no path).
     bottlenecks: PathBottlenecks | None = None
+    # The Nav2 inflation parameters closest to a --penalty band (None for other costs).
+    nav2_fit: InflationFit | None = None
 
     @property
     def grid(self) -> OccupancyGrid:
@@ -168,6 +172,10 @@ class PlanOutcome:
         p = self.penalty
         if p is not None and p.penalty == "inflation":
             return f" inflation (Nav2 cost ×{p.cost_travel_multiplier:g})"
+        if p is not None and p.penalty == "band":
+            return f" λ={p.weight:g} band below {p.preferred_clearance:g} m"
+        if p is not None and p.penalty == "centre":
+            return f" λ={p.weight:g} centred"
         return "" if self.weight is None else f" λ={self.weight:g}"
 
     @property
@@ -194,8 +202,10 @@ _SEED_FIXED = {"penalty": "priority", "clearance": "manhattan", "unknown": "free
                "heuristic": "euclidean"}  # fmt: skip
 
 
-# The flags only --penalty inflation reads.
+# The flags only --penalty inflation reads; only band; band and centre.
 _INFLATION = ("inflation_radius", "cost_scaling_factor", "cost_travel_multiplier")
+_BAND = ("preferred_clearance",)
+_SHAPED = ("penalty_exponent",)
 # The flags only --smooth elastic reads.
 _ELASTIC = tuple(s.public for s in specs(SmoothingParams) if s.public != "smooth")
 
@@ -206,8 +216,8 @@ def plan_config(args: argparse.Namespace) -> PlanConfig:
     info = PLANNERS[search.planner]
     given = explicit(args)
     if not info.penalty:
-        stray = [f"--{n.replace('_', '-')}" for n in ("lambda", "penalty", *_INFLATION)
-                 if n in given]  # fmt: skip
+        stray = [f"--{n.replace('_', '-')}" for n in ("lambda", "penalty", *_INFLATION, *_BAND,
+                                                      *_SHAPED) if n in given]  # fmt: skip
         if stray:
             raise UsageError(
                 f"{', '.join(stray)} applies to --planner clearance-astar only (every planner "
@@ -223,6 +233,15 @@ def plan_config(args: argparse.Namespace) -> PlanConfig:
         stray = [f"--{n.replace('_', '-')}" for n in _INFLATION if n in given]
         if stray:
             raise UsageError(f"{', '.join(stray)} applies to --penalty inflation only")
+    if info.penalty:
+        mode = given_value(args, "penalty") if "penalty" in given else None
+        mode = mode or resolve(args, PenaltyParams).penalty
+        stray = [f"--{n.replace('_', '-')}" for n in _BAND if n in given and mode != "band"]
+        stray += [f"--{n.replace('_', '-')}" for n in _SHAPED
+                  if n in given and mode not in ("band", "centre")]  # fmt: skip
+        if stray:
+            raise UsageError(f"{', '.join(stray)} applies to --penalty band (and "
+                             "--penalty-exponent to centre too) only")  # fmt: skip
     if not info.heuristic and "heuristic" in given:
         raise UsageError(f"--heuristic does not apply to --planner {search.planner}")
     if search.compat == "seed":
@@ -320,8 +339,12 @@ def plan_from_args(
                                               max_width_m=bottleneck_width_m(nav))  # fmt: skip
     except RequestError as exc:
         raise UsageError(_refusal(exc, args, nav, config.escape)) from None
+    fit = None
+    pen = config.penalty
+    if PLANNERS[config.search.planner].penalty and pen.penalty == "band":
+        fit = fit_inflation(nav, pen)
     return PlanOutcome(nav, config, start, goal, result, resolution_source, smoothed,
-                       escapes, report)  # fmt: skip
+                       escapes, report, fit)  # fmt: skip
 
 
 def bottleneck_width_m(nav: NavigationMap) -> float:
@@ -389,9 +412,15 @@ def outcome_metrics(o: PlanOutcome) -> PathMetrics:
     return path_metrics(o.result, o.nav, safe_margin_m=o.config.metrics.safe_margin_m)
 
 
-def _inflation_json(o: PlanOutcome) -> dict[str, float]:
-    """Nav2's cost-model knobs, with --penalty inflation only."""
+def _inflation_json(o: PlanOutcome) -> dict[str, Any]:
+    """Nav2's cost-model knobs with --penalty inflation; the band's and its Nav2 fit with band."""
     p = o.penalty
+    if p is not None and p.penalty == "band":
+        return {"preferred_clearance_m": p.preferred_clearance,
+                "penalty_exponent": p.penalty_exponent,
+                "nav2_fit": None if o.nav2_fit is None else o.nav2_fit.as_dict()}  # fmt: skip
+    if p is not None and p.penalty == "centre":
+        return {"penalty_exponent": p.penalty_exponent}
     if p is None or p.penalty != "inflation":
         return {}
     return {"inflation_radius_m": p.inflation_radius, "cost_scaling_factor":
@@ -587,6 +616,8 @@ def outcome_text(o: PlanOutcome) -> str:
         f"  floor: {_floor_text(o.nav)}",
         *_escape_text(o),
     ]
+    if o.nav2_fit is not None and o.penalty is not None:
+        lines.append(f"  {o.nav2_fit.describe(o.penalty.weight)}")
     if r.found:
         lines += [
             f"  length {r.length_m:.2f} m ({r.length_cells:.2f} cells, {len(r.path_cells)} path "
