@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import time
 import weakref
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 from typing import Literal
 
 import numpy as np
@@ -39,6 +39,7 @@ from clearnav._progress import ProgressCallback
 from clearnav.errors import ParameterError
 from clearnav.grid.clearance import ClearanceMap, Metric, clearance_map, edge_clearance_map
 from clearnav.grid.occupancy import OccupancyGrid, UnknownPolicy
+from clearnav.grid.zones import Zones, keepout_mask, speed_limit_map
 from clearnav.params import check, param
 
 __all__ = [
@@ -51,6 +52,7 @@ __all__ = [
 
 BorderPolicy = Literal["open", "obstacle"]
 BORDER_POLICIES: tuple[BorderPolicy, ...] = ("open", "obstacle")
+_NO_KEEPOUT: NDArray[np.bool_] = np.zeros((0, 0), dtype=np.bool_)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -134,6 +136,13 @@ class NavigationMap:
         Which distance the floor applies to.
     build_ms : float
         Time spent computing the clearance maps, milliseconds.
+    zones : Zones or None
+        The keep-out and speed zones the map was built with.
+    keepout : (H, W) bool
+        Cells in a keep-out zone (:func:`~clearnav.grid.keepout_mask`), all False
+        without zones. They are part of ``blocked`` and were blocked *before*
+        the clearance transforms, so the floor keeps the robot's disc plus the
+        safety margin out of every keep-out zone, as Nav2 inflates keep-out cells.
 
     Examples
     --------
@@ -157,6 +166,19 @@ class NavigationMap:
     min_clearance_cells: float
     floor_to: Literal["edges", "centres"]
     build_ms: float
+    zones: Zones | None = None
+    keepout: NDArray[np.bool_] = field(default_factory=lambda: _NO_KEEPOUT)
+    _speed_maps: dict[float | None, NDArray[np.float64]] = field(
+        default_factory=dict, init=False, repr=False, compare=False
+    )
+
+    def __post_init__(self) -> None:
+        if self.keepout.shape != self.blocked.shape:
+            keep = np.zeros(self.blocked.shape, dtype=np.bool_)
+            keep.setflags(write=False)
+            object.__setattr__(self, "keepout", keep)
+        if self.zones is not None:
+            _BY_BLOCKED[id(self.blocked)] = weakref.ref(self)
 
     @classmethod
     def build(
@@ -166,6 +188,7 @@ class NavigationMap:
         *,
         robot_radius_m: float = 0.0,
         progress: ProgressCallback | None = None,
+        zones: Zones | None = None,
     ) -> NavigationMap:
         """Compute the clearance maps of ``grid`` under ``params`` for a robot of that radius.
 
@@ -185,6 +208,10 @@ class NavigationMap:
         progress : callable, optional
             ``progress(done, total)`` as the two distance transforms advance,
             counting the lines (columns, then rows) of both.
+        zones : Zones, optional
+            Keep-out and speed zones in the map frame. Keep-out cells are blocked
+            before the clearance transforms (so the floor keeps the robot out of
+            them); speed caps are read with :meth:`speed_limit_m_s`.
 
         Returns
         -------
@@ -196,7 +223,8 @@ class NavigationMap:
         ------
         ParameterError
             ``grid`` is not an :class:`OccupancyGrid`, ``params`` not a
-            :class:`ClearanceParams`, or ``robot_radius_m`` negative or not finite.
+            :class:`ClearanceParams`, ``zones`` not :class:`Zones`, or
+            ``robot_radius_m`` negative or not finite.
         MapError
             A BFS metric (manhattan, chessboard) on a map too large for its int32
             indices.
@@ -210,18 +238,21 @@ class NavigationMap:
         if not isinstance(p, ClearanceParams):
             raise ParameterError(f"params must be a ClearanceParams, got {p!r}")
         radius = _radius(robot_radius_m)
+        if zones is not None and not isinstance(zones, Zones):
+            raise ParameterError(f"zones must be Zones or None, got {type(zones).__name__}")
         border = p.border_is_obstacle
         maps = clearance_estimate(grid.shape, maps=2, border_is_obstacle=border)
         check_memory(MemoryEstimate(f"the navigation map of a {grid.width}x{grid.height} grid",
                                     maps.cells, maps.peak_bytes))  # fmt: skip
         first, second = _halves(progress, grid.height + grid.width + (4 if border else 0))
+        keep, seen = _keepout(zones, grid)
         t0 = time.perf_counter()
-        centre = clearance_map(grid, metric=p.metric, unknown=p.unknown, border_is_obstacle=border,
+        centre = clearance_map(seen, metric=p.metric, unknown=p.unknown, border_is_obstacle=border,
                                progress=first)  # fmt: skip
-        body = edge_clearance_map(grid, unknown=p.unknown, border_is_obstacle=border,
+        body = edge_clearance_map(seen, unknown=p.unknown, border_is_obstacle=border,
                                   progress=second)  # fmt: skip
         build_ms = (time.perf_counter() - t0) * 1e3
-        blocked = _blocked_mask(grid, p.unknown)
+        blocked = _blocked_mask(seen, p.unknown)
         if p.d_min is not None:
             floor, floor_to = float(p.d_min), "centres"
         else:
@@ -236,6 +267,8 @@ class NavigationMap:
             min_clearance_cells=floor,
             floor_to=floor_to,  # type: ignore[arg-type]  # one of the two literals above
             build_ms=build_ms,
+            zones=zones,
+            keepout=keep,
         )
 
     @property
@@ -308,7 +341,89 @@ class NavigationMap:
             grid=self.grid, params=self.params, robot_radius_m=radius, blocked=self.blocked,
             clearance=self.clearance, body_clearance=self.body_clearance,
             min_clearance_cells=floor, floor_to=self.floor_to, build_ms=self.build_ms,
+            zones=self.zones, keepout=self.keepout,
         )  # fmt: skip
+
+    def speed_limit_m_s(self, max_speed_m_s: float | None = None) -> NDArray[np.float64]:
+        """(H, W) float64 m/s: each cell's lowest speed cap, ``inf`` where none.
+
+        :func:`~clearnav.grid.speed_limit_map` of the map's zones, computed on first
+        use and kept (read-only) per ``max_speed_m_s``.
+
+        Parameters
+        ----------
+        max_speed_m_s : float, optional
+            The robot's maximum speed, m/s; needed when a zone caps in percent.
+
+        Returns
+        -------
+        (H, W) float64
+            Read-only, indexed ``[y, x]``, m/s.
+
+        Raises
+        ------
+        ParameterError
+            A zone caps in percent and ``max_speed_m_s`` is None or not > 0.
+        """
+        caps = self._speed_maps.get(max_speed_m_s)
+        if caps is None:
+            if self.zones is None:
+                caps = np.full(self.blocked.shape, np.inf)
+            else:
+                caps = np.ascontiguousarray(speed_limit_map(self.zones, self.grid,
+                                                            max_speed_m_s=max_speed_m_s))  # fmt: skip
+            caps.setflags(write=False)
+            self._speed_maps[max_speed_m_s] = caps
+        return caps
+
+    def keepout_at(self, x: int, y: int) -> str | None:
+        """The name of the keep-out zone that cell ``(x, y)`` lies in, or None.
+
+        Parameters
+        ----------
+        x, y : int
+            A cell inside the map.
+
+        Returns
+        -------
+        str or None
+            The first zone (polygons, then masks) that covers the cell, ``""`` for
+            an unnamed one; None when the cell is not keep-out.
+        """
+        if self.zones is None or not self.keepout[y, x]:
+            return None
+        g = self.grid
+        cell = OccupancyGrid(np.zeros((1, 1), dtype=bool), resolution_m=g.resolution_m,
+                             origin_x_m=g.origin_x_m + x * g.resolution_m,
+                             origin_y_m=g.origin_y_m + y * g.resolution_m)  # fmt: skip
+        for zone in self.zones.keepout:
+            if keepout_mask(Zones(keepout=(zone,)), cell)[0, 0]:
+                return zone.name
+        for mask in self.zones.masks:
+            if keepout_mask(Zones(masks=(mask,)), cell)[0, 0]:
+                return mask.name
+        return ""
+
+    def describe_blocked(self, x: int, y: int) -> str:
+        """Why cell ``(x, y)`` is blocked, for messages.
+
+        Parameters
+        ----------
+        x, y : int
+            A blocked cell inside the map.
+
+        Returns
+        -------
+        str
+            ``"an occupied cell"``, ``"inside keep-out zone 'NAME'"`` or ``"an
+            unknown cell (unknown='obstacle')"``.
+        """
+        if self.grid.occupied[y, x]:
+            return "an occupied cell"
+        name = self.keepout_at(x, y)
+        if name is not None:
+            return f"inside keep-out zone {name!r}" if name else "inside a keep-out zone"
+        return "an unknown cell (unknown='obstacle')"
 
     def __repr__(self) -> str:
         g = self.grid
@@ -319,6 +434,35 @@ class NavigationMap:
             f"{self.robot_radius_m:g} m, floor {self.min_clearance_cells:g} cells to "
             f"{self.floor_to})"
         )
+
+
+# Maps with zones by the id of their blocked mask, so that the endpoint check, which
+# sees only the mask, can name the keep-out zone an endpoint lies in.
+_BY_BLOCKED: dict[int, weakref.ref[NavigationMap]] = {}
+
+
+def blocked_reason(blocked: NDArray[np.bool_], grid: OccupancyGrid, x: int, y: int) -> str:
+    """Why cell ``(x, y)`` of ``blocked`` (a navigation map's mask, or a grid's) is blocked."""
+    ref = _BY_BLOCKED.get(id(blocked))
+    nav = ref() if ref is not None else None
+    if nav is not None and nav.blocked is blocked:
+        return nav.describe_blocked(x, y)
+    if grid.occupied[y, x]:
+        return "an occupied cell"
+    return "an unknown cell (unknown='obstacle')"
+
+
+def _keepout(zones: Zones | None, grid: OccupancyGrid) -> tuple[NDArray[np.bool_], OccupancyGrid]:
+    """The read-only keep-out mask and the grid the transforms see (keep-out occupied)."""
+    if zones is None:
+        keep = np.zeros(grid.shape, dtype=np.bool_)
+    else:
+        keep = np.ascontiguousarray(keepout_mask(zones, grid), dtype=np.bool_)
+    keep.setflags(write=False)
+    if not keep.any():
+        return keep, grid
+    occupied = grid.occupied | keep
+    return keep, replace(grid, occupied=occupied)
 
 
 def _halves(
@@ -367,7 +511,8 @@ def _radius(value: float) -> float:
 
 # Maps built per grid object, at most a few per grid: a CLI command, a bench or a
 # server asks for the same map many times.
-_CACHE: weakref.WeakKeyDictionary[OccupancyGrid, dict[tuple[ClearanceParams, float], NavigationMap]]
+_Key = tuple[ClearanceParams, float, Zones | None]
+_CACHE: weakref.WeakKeyDictionary[OccupancyGrid, dict[_Key, NavigationMap]]
 _CACHE = weakref.WeakKeyDictionary()
 _PER_GRID = 4
 
@@ -378,6 +523,7 @@ def navigation_map(
     *,
     robot_radius_m: float = 0.0,
     progress: ProgressCallback | None = None,
+    zones: Zones | None = None,
 ) -> NavigationMap:
     """:meth:`NavigationMap.build`, cached per grid object (the grid is immutable).
 
@@ -400,11 +546,14 @@ def navigation_map(
     progress : callable, optional
         ``progress(done, total)`` as the two distance transforms advance,
         counting the lines (columns, then rows) of both.
+    zones : Zones, optional
+        Keep-out and speed zones (as for :meth:`NavigationMap.build`); the cache
+        tells zone collections apart by identity.
 
     Returns
     -------
     NavigationMap
-        The cached map when the same grid object, policy and radius were asked for
+        The cached map when the same grid object, policy, zones and radius were asked for
         before (a few are kept per grid), else a new one.
 
     Raises
@@ -421,17 +570,19 @@ def navigation_map(
     p = ClearanceParams() if params is None else params
     radius = _radius(robot_radius_m)
     entries = _CACHE.setdefault(grid, {})
-    key = (p, radius)
+    key = (p, radius, zones)
     if key in entries:
         return entries[key]
-    same_policy = next((m for (q, _r), m in entries.items() if q == p), None)
+    same_policy = next((m for (q, _r, z), m in entries.items() if q == p and z is zones), None)
+    extra: dict[str, object] = {} if zones is None else {"zones": zones}
     if same_policy is not None:
         nav = same_policy.with_radius(radius)
     elif progress is None:
         # No progress keyword unless one is asked for, so wrappers of build keep working.
-        nav = NavigationMap.build(grid, p, robot_radius_m=radius)
+        nav = NavigationMap.build(grid, p, robot_radius_m=radius, **extra)  # type: ignore[arg-type]
     else:
-        nav = NavigationMap.build(grid, p, robot_radius_m=radius, progress=progress)
+        nav = NavigationMap.build(grid, p, robot_radius_m=radius, progress=progress,
+                                  **extra)  # type: ignore[arg-type]  # fmt: skip
     if len(entries) >= _PER_GRID:
         entries.pop(next(iter(entries)))
     entries[key] = nav

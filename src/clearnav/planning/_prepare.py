@@ -24,6 +24,7 @@ from clearnav.errors import (
     OutOfBoundsError,
     ParameterError,
 )
+from clearnav.grid.navmap import blocked_reason
 from clearnav.grid.occupancy import OccupancyGrid, UnknownPolicy
 from clearnav.planning import _kernels
 from clearnav.planning.heuristics import CONNECTIVITIES, Connectivity
@@ -111,8 +112,7 @@ def check_endpoint(
             f"(valid x 0..{grid.width - 1}, y 0..{grid.height - 1})"
         )
     if blocked[y, x]:
-        what = "an occupied cell" if grid.occupied[y, x] else "an unknown cell (unknown='obstacle')"
-        raise CellBlockedError(f"{name} cell ({x}, {y}) is {what}")
+        raise CellBlockedError(f"{name} cell ({x}, {y}) is {blocked_reason(blocked, grid, x, y)}")
     if clearance is not None and min_clearance > 0.0 and clearance[y, x] < min_clearance:
         head, _, tail = floor_label.partition(", ")
         raise InsufficientClearanceError(

@@ -8,6 +8,12 @@ robot can reach from the endpoint through free cells (axis steps, no obstacle
 crossed, inside the bound's square around the endpoint), and says why and how far
 it moved. An occupied endpoint is not escaped:
 the robot cannot be inside an obstacle, so that stays an error.
+
+An endpoint inside a keep-out zone (:attr:`NavigationMap.keepout`) *is* escaped:
+a zone may be drawn around where the robot stands, and the way out is the way to
+leave it. The move may cross keep-out cells (only real obstacles and unknown
+cells bar it) and ends on a passable cell, which lies outside every keep-out zone
+by the robot's floor. The reason names the zone.
 """
 
 from __future__ import annotations
@@ -110,7 +116,8 @@ def escape_cell(
     Escape
         The endpoint itself when it is passable; else the passable cell nearest to
         it (ties: the lowest ``y``, then ``x``) among those reachable from it by
-        axis steps through free cells, with the distance and the reason.
+        axis steps through free cells (keep-out cells count as free for the move),
+        with the distance and the reason.
 
     Raises
     ------
@@ -120,9 +127,10 @@ def escape_cell(
     OutOfBoundsError
         ``cell`` lies outside the map.
     CellBlockedError
-        ``cell`` is occupied (or unknown where unknown cells are obstacles).
+        ``cell`` is occupied (or unknown where unknown cells are obstacles); a
+        cell inside a keep-out zone is escaped instead.
     InsufficientClearanceError
-        ``cell`` is below the floor and no cell within ``max_distance_m`` is both
+        ``cell`` is below the floor or inside a keep-out zone and no cell within ``max_distance_m`` is both
         passable and reachable; the message says so and names the bound.
     """
     x, y = as_cell(name, cell)
@@ -131,24 +139,34 @@ def escape_cell(
     if not grid.contains_cell(x, y):
         raise OutOfBoundsError(f"{name} cell ({x}, {y}) is outside the {grid.width}x{grid.height} "
                                "map")  # fmt: skip
-    if nav.blocked[y, x]:
+    # Real obstacles bar the way out; keep-out cells do not.
+    barrier = nav.grid.blocked(nav.params.unknown) if nav.keepout.any() else nav.blocked
+    if barrier[y, x]:
         raise CellBlockedError(f"{name} cell ({x}, {y}) is an obstacle: it cannot be escaped")
     distance = nav.floor_distance
-    if nav.min_clearance_cells <= 0.0 or distance[y, x] >= nav.min_clearance_cells:
+    in_keepout = bool(nav.keepout[y, x])
+    if not in_keepout and (nav.min_clearance_cells <= 0.0
+                           or distance[y, x] >= nav.min_clearance_cells):  # fmt: skip
         return Escape((x, y), (x, y), 0.0, "")
     res = grid.resolution_m
     r = math.floor(bound_m / res + 1e-9)
     y0, y1 = max(0, y - r), min(grid.height, y + r + 1)
     x0, x1 = max(0, x - r), min(grid.width, x + r + 1)
-    free = ~nav.blocked[y0:y1, x0:x1]
+    free = ~barrier[y0:y1, x0:x1]
     labels, _ = label_components(free)
     reachable = labels == labels[y - y0, x - x0]
-    fits = reachable & (distance[y0:y1, x0:x1] >= nav.min_clearance_cells)
+    fits = (
+        reachable & ~nav.blocked[y0:y1, x0:x1] & (distance[y0:y1, x0:x1] >= nav.min_clearance_cells)
+    )
     ys, xs = np.nonzero(fits)
     d_cells = np.hypot(xs + x0 - x, ys + y0 - y)
     near = d_cells * res <= bound_m + 1e-9
-    why = (f"{name} cell ({x}, {y}) has clearance {distance[y, x] * res:.3g} m to the nearest "
-           f"obstacle, below the robot's floor of {nav.min_clearance_cells * res:.3g} m")  # fmt: skip
+    if in_keepout:
+        why = f"{name} cell ({x}, {y}) is {nav.describe_blocked(x, y)}"
+    else:
+        why = (f"{name} cell ({x}, {y}) has clearance {distance[y, x] * res:.3g} m to the "
+               f"nearest obstacle, below the robot's floor of "
+               f"{nav.min_clearance_cells * res:.3g} m")  # fmt: skip
     if not np.any(near):
         raise InsufficientClearanceError(
             f"{why}, and no cell within {bound_m:g} m where the robot fits can be reached from "
