@@ -26,6 +26,7 @@ from clearnav.control.base import Controller
 from clearnav.errors import CellBlockedError, OutOfBoundsError, ParameterError
 from clearnav.grid.navmap import NavigationMap, navigation_map
 from clearnav.grid.occupancy import OccupancyGrid
+from clearnav.grid.zones import speed_cap_at
 from clearnav.params import check, param
 from clearnav.robot.footprint import ExactFootprint, Footprint, FootprintModel, SampledFootprint
 from clearnav.robot.params import DiffDriveLimits, RobotParams
@@ -117,6 +118,13 @@ class SimResult:
         The controller's goal tolerance, which decided "reached", metres.
     clearance_m : (K,) float64
         The exact clearance of the robot centre at every step, metres.
+    speed_cap_m_s : (K,) float64
+        The speed zones' cap at every pose (:func:`~clearnav.grid.speed_cap_at`),
+        m/s; ``inf`` outside every speed zone (and everywhere on a map without
+        zones).
+    speed_over_cap_m_s : float
+        The largest amount by which the robot's speed exceeded the cap at its
+        pose, m/s (0 when it never did: the simulator enforces the caps).
     """
 
     outcome: SimOutcome
@@ -134,6 +142,10 @@ class SimResult:
     robot_radius_m: float
     goal_tolerance_m: float
     clearance_m: NDArray[np.float64]
+    speed_cap_m_s: NDArray[np.float64] = dataclasses.field(
+        default_factory=lambda: np.empty(0, dtype=np.float64)
+    )
+    speed_over_cap_m_s: float = 0.0
 
     def summary(self) -> dict[str, float | int | str]:
         """The scalar figures as a plain dict (for tables and JSON), in field order."""
@@ -246,6 +258,7 @@ class _Recorder:
     ws: list[float]
     clear: list[float]
     contact: list[bool]
+    caps: list[float] = dataclasses.field(default_factory=list)
     cmd_v: list[float] = dataclasses.field(default_factory=list)
     cmd_w: list[float] = dataclasses.field(default_factory=list)
     look: list[tuple[float, float]] = dataclasses.field(default_factory=list)
@@ -259,7 +272,8 @@ class _Recorder:
         self.cmd_v.append(v)
         self.cmd_w.append(w)
 
-    def pose(self, s: RobotState, clearance_m: float, hit: bool) -> None:
+    def pose(self, s: RobotState, clearance_m: float, hit: bool, cap_m_s: float) -> None:
+        self.caps.append(cap_m_s)
         self.xs.append(s.x_m)
         self.ys.append(s.y_m)
         self.yaws.append(s.yaw_rad)
@@ -284,17 +298,66 @@ def _stopped_by(
     return None
 
 
+class _SpeedCaps:
+    """The speed zones' cap (m/s) at a position, for a robot of the given top speed."""
+
+    def __init__(self, nav: NavigationMap, limits: DiffDriveLimits) -> None:
+        zones = nav.zones
+        self.zones = zones if zones is not None and (zones.speed or zones.masks) else None
+        self.top = limits.max_speed_mps
+
+    def at(self, x_m: float, y_m: float) -> float:
+        if self.zones is None:
+            return math.inf
+        return speed_cap_at(self.zones, x_m, y_m, max_speed_m_s=self.top)
+
+
+def _capped_step(
+    state: RobotState, command: VelocityCommand, dt: float, limits: DiffDriveLimits,
+    caps: _SpeedCaps,
+) -> tuple[RobotState, float]:  # fmt: skip
+    """One kinematic step whose speed keeps the cap of the pose it starts and ends at.
+
+    The cap lowers the base's speed limits for the step, so the speed is clamped to
+    it even when the acceleration limit could not slow the robot that much in one
+    step (a hard limit, as the speed filter's limit is for Nav2's controllers). The
+    yaw rate is scaled with the speed, which keeps the controller's curvature. When
+    the step ends in a zone with a lower cap, it is taken again under that cap, until
+    the cap at the end pose is kept (the caps only fall, so this ends).
+    """
+    cap = caps.at(state.x_m, state.y_m)
+    while True:
+        if math.isinf(cap):
+            new = step(state, command, dt, limits)
+        else:
+            top = max(abs(command.v_mps), 1e-300)
+            scale = min(1.0, cap / top)
+            capped = VelocityCommand(command.v_mps * scale, command.omega_radps * scale)
+            low = dataclasses.replace(limits, max_speed_mps=min(limits.max_speed_mps, cap),
+                                      max_reverse_speed_mps=min(limits.max_reverse_speed_mps,
+                                                                cap))  # fmt: skip
+            new = step(state, capped, dt, low)
+        end_cap = caps.at(new.x_m, new.y_m)
+        if abs(new.v_mps) <= end_cap or end_cap >= cap:
+            return new, end_cap
+        cap = end_cap
+
+
 def _advance(
     state: RobotState, command: VelocityCommand, dt: float, limits: DiffDriveLimits,
-    footprint: Footprint,
-) -> tuple[RobotState, bool]:  # fmt: skip
-    """One kinematic step with the paper's contact rule: on contact only the turn applies."""
-    new = step(state, command, dt, limits)
+    footprint: Footprint, caps: _SpeedCaps,
+) -> tuple[RobotState, bool, float]:  # fmt: skip
+    """One kinematic step with the paper's contact rule: on contact only the turn applies.
+
+    Returns the new state, whether it is in contact and the speed cap at its pose.
+    """
+    new, cap = _capped_step(state, command, dt, limits, caps)
     hit = footprint.collides(new.x_m, new.y_m, new.yaw_rad)
     if hit:
         new = RobotState(x_m=state.x_m, y_m=state.y_m, yaw_rad=new.yaw_rad, v_mps=0.0,
                          omega_radps=new.omega_radps)  # fmt: skip
-    return new, hit
+        cap = caps.at(new.x_m, new.y_m)
+    return new, hit, cap
 
 
 def simulate(
@@ -312,7 +375,10 @@ def simulate(
     ----------
     world : NavigationMap or OccupancyGrid
         The world the plan was made on (blocked cells, robot radius); outside the
-        map is blocked. An OccupancyGrid is taken with the default policy.
+        map is blocked. An OccupancyGrid is taken with the default policy. The
+        map's speed zones cap the robot's speed at every step, whatever the
+        controller commands (a percent cap is of ``robot.limits.max_speed_mps``);
+        its keep-out cells are blocked like walls.
     path_world_m : (N, 2) float array
         The planned path, world metres, N >= 1 (e.g. ``PlanResult.path_world_m``).
     controller : Controller
@@ -359,6 +425,8 @@ def simulate(
         math.floor(p.max_contact_time_s / dt + 1e-9),
     )
     rec = _Recorder.starting(start, exact.clearance_m(start.x_m, start.y_m))
+    caps = _SpeedCaps(nav, r.limits)
+    rec.caps.append(caps.at(start.x_m, start.y_m))
     contact_run = 0
     state = start
     controller.reset()
@@ -372,10 +440,10 @@ def simulate(
             rec.command(0.0, 0.0)
             break
         rec.command(out.command.v_mps, out.command.omega_radps)
-        state, hit = _advance(state, out.command, dt, r.limits, footprint)
+        state, hit, cap = _advance(state, out.command, dt, r.limits, footprint, caps)
         contact_run = contact_run + 1 if hit else 0
         k += 1
-        rec.pose(state, exact.clearance_m(state.x_m, state.y_m), hit)
+        rec.pose(state, exact.clearance_m(state.x_m, state.y_m), hit, cap)
     return _result(outcome, rec, path, dt, r.robot_radius_m, goal_tolerance_m=tolerance)
 
 
@@ -421,6 +489,10 @@ def _result(
     clear.setflags(write=False)
     xte = cross_track_errors(np.column_stack([x_arr, y_arr]), path)
     rising = int(np.count_nonzero(contact_arr[1:] & ~contact_arr[:-1])) + int(contact_arr[0])
+    cap_arr = np.asarray(rec.caps, dtype=np.float64)
+    cap_arr.setflags(write=False)
+    # The start's speed was given, not commanded: the caps bind from the first step on.
+    over = np.abs(trace.v_mps[1:]) - cap_arr[1:]
     return SimResult(
         outcome=outcome,
         trace=trace,
@@ -437,4 +509,6 @@ def _result(
         robot_radius_m=radius_m,
         goal_tolerance_m=goal_tolerance_m,
         clearance_m=clear,
+        speed_cap_m_s=cap_arr,
+        speed_over_cap_m_s=max(float(over.max()), 0.0) if over.size else 0.0,
     )
