@@ -65,7 +65,8 @@ def test_the_movingai_suites_give_the_in_process_lengths_row_for_row(tmp_path: P
 
     spec = spec_of({"maps": [str(folder / "*.map")], "queries": {"scen": "auto"},
                     "configurations": [{"id": "astar", "planner": "astar", "robot_radius": 0,
-                                        "safety_margin": 0}], "chunk_size": 1000},
+                                        "safety_margin": 0, "tie_break": "none"}],
+                    "chunk_size": 1000},
                    base=tmp_path)  # fmt: skip
     report = run_batch(spec, tmp_path / "out", workers=2, timeout_s=LIMIT_S)
     rows = read_rows(tmp_path / "out")

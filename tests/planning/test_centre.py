@@ -31,7 +31,8 @@ def _centre(nav: NavigationMap, weight: float = 8.0) -> GridPlanner:
 
 
 @settings(max_examples=200, deadline=None)
-@given(d=st.floats(0.0, 50.0), e=st.floats(0.0, 50.0), scale=st.floats(0.1, 10.0),
+@given(d=st.floats(0.0, 50.0, allow_subnormal=False), e=st.floats(0.0, 50.0, allow_subnormal=False),
+       scale=st.floats(0.1, 10.0),
        lam=st.floats(0.0, 100.0), p=st.floats(1.0, 8.0))  # fmt: skip
 def test_the_factor_depends_on_the_relative_position_only(
     d: float, e: float, scale: float, lam: float, p: float

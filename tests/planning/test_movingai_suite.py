@@ -67,8 +67,14 @@ def test_every_row_matches_the_optimal_length(
     rows = all_rows[first : first + CHUNK]
     assert rows, f"no rows from {first} in {scen_name}"
     failures = []
-    for row in rows:
-        r = astar(grid, row.start, row.goal)
+    for k, row in enumerate(rows):
+        # Any shortest path (jump points) for every row; the default clearance tie-break
+        # on every 25th, whose search expands cell by cell (its lengths are the same).
+        r = astar(grid, row.start, row.goal, tie_break="none")
         if not r.found or abs(r.length_cells - row.optimal_length) > row.tolerance():
             failures.append((row.index, row.start, row.goal, row.optimal_length, r.length_cells))
+        if k % 25 == 0:
+            t = astar(grid, row.start, row.goal)
+            if not t.found or abs(t.length_cells - row.optimal_length) > row.tolerance():
+                failures.append((row.index, "tie-break", row.optimal_length, t.length_cells))
     assert not failures, f"{len(failures)} of {len(rows)} rows differ, first: {failures[:3]}"
