@@ -85,8 +85,9 @@ SHIPPED = {
     (0.7, 3.0, 2.0): "nav2_params.yaml (0.7 m, 3; Smac 2D 2)",
 }
 # The band: the preferred clearance P (from just above the 0.3 m floor of a 0.2 m
-# robot to well into open space), its weight λ at the floor and the shape p.
-BAND_PREFERRED_M = (0.4, 0.6, 0.8, 1.2)
+# robot to the 2-3 m the widest inflation radii reach), its weight λ at the floor and
+# the shape p.
+BAND_PREFERRED_M = (0.4, 0.6, 0.8, 1.2, 2.0, 3.0)
 BAND_LAMBDAS = (2.0, 8.0, 32.0, 128.0)
 BAND_EXPONENTS = (1.0, 2.0, 4.0)
 # Width-aware centring: its weight λ at the robot's floor and the shape p.
@@ -126,7 +127,7 @@ class Variant:
 
 
 def default_variants() -> tuple[Variant, ...]:
-    """A*, both λ sweeps and the grids of inflation (5×4×4), band (4×4×3), centring (4×3).
+    """A*, both λ sweeps and the grids of inflation (5×4×4), band (6×4×3), centring (4×3).
 
     Nav2's defaults are marked. A band whose preferred clearance does not exceed
     a map's floor is left out on that map (:func:`run_pareto`).
@@ -134,8 +135,8 @@ def default_variants() -> tuple[Variant, ...]:
     Returns
     -------
     tuple of Variant
-        161 variants: A*, 10 path-penalty λ, 10 priority λ, 80 inflation settings,
-        48 bands, 12 centrings.
+        185 variants: A*, 10 path-penalty λ, 10 priority λ, 80 inflation settings,
+        72 bands, 12 centrings.
     """
     out = [Variant("astar", "", SearchParams(planner="astar"), None)]
     clr = SearchParams(planner="clearance-astar")
