@@ -10,11 +10,14 @@ import sys
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from clearnav._memory import PYTHON_OVERRIDE, MemoryLimit, memory_limit
 from clearnav._progress import ProgressCallback, Stages
 from clearnav.errors import MemoryLimitError, ParameterError
+
+if TYPE_CHECKING:
+    from clearnav.grid.zones import Zones
 
 EXIT_OK = 0
 EXIT_NO_PATH = 1
@@ -233,3 +236,85 @@ def cluster_of(args: Any) -> dict[str, Any] | None:
         raise UsageError("--scheduler and --workers need the batch extra "
                          "(pip install clearnav[batch])") from None  # fmt: skip
     return {"scheduler": args.scheduler, "workers": args.workers}
+
+
+def add_zone_flags(p: Any) -> None:
+    """``--zones FILE`` (repeatable) and ``--zone-filter-info FILE`` for Nav2 masks."""
+    group = p.add_argument_group("keep-out and speed zones")
+    group.add_argument(
+        "--zones", action="append", type=Path, default=None, metavar="FILE",
+        help="keep-out and speed zones in the map frame: a YAML zone layer, GeoJSON, or a Nav2 "
+        "costmap-filter mask YAML (repeatable; the zones add up). Keep-out cells are blocked "
+        "like walls, with the robot's floor around them; speed zones cap the simulated speed",
+    )  # fmt: skip
+    group.add_argument(
+        "--zone-filter-info", action="append", type=Path, default=None, metavar="FILE",
+        help="the CostmapFilterInfo of a Nav2 mask among --zones (a costmap_filter_info_server "
+        "parameter file or {type, base, multiplier}); one per mask, in the order of the masks; "
+        "a mask without one is a keep-out mask (type 0)",
+    )  # fmt: skip
+
+
+def _is_mask(path: Path) -> bool:
+    """Whether a zone file is a Nav2 mask YAML (a ``map_server`` YAML with an ``image``)."""
+    if path.suffix.lower() not in (".yaml", ".yml"):
+        return False
+    import yaml
+
+    try:
+        doc = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, yaml.YAMLError):
+        return False  # load_zones gives the error that names the file and the rule
+    return isinstance(doc, dict) and "image" in doc
+
+
+def zones_of(args: Any) -> Zones | None:
+    """The :class:`~clearnav.grid.Zones` of ``--zones`` (None without the flag).
+
+    Raises
+    ------
+    UsageError
+        More ``--zone-filter-info`` files than masks among ``--zones``.
+    MapFormatError
+        A zone file is missing or malformed (the message names the file and the rule).
+    """
+    from clearnav.maps import load_zones
+
+    files: list[Path] = list(getattr(args, "zones", None) or [])
+    infos: list[Path] = list(getattr(args, "zone_filter_info", None) or [])
+    if not files:
+        if infos:
+            raise UsageError("--zone-filter-info needs a Nav2 mask given with --zones")
+        return None
+    masks = [f for f in files if _is_mask(f)]
+    if len(infos) > len(masks):
+        raise UsageError(
+            f"{len(infos)} --zone-filter-info files for {len(masks)} Nav2 mask(s) among --zones: "
+            "give one per mask, in the order of the masks"
+        )
+    paired = dict(zip(masks, infos, strict=False))
+    zones: Zones | None = None
+    for f in files:
+        z = load_zones(f, filter_info=paired.get(f))
+        zones = z if zones is None else zones.merged(z)
+    return zones
+
+
+def zones_json(zones: Zones | None) -> list[dict[str, Any]]:
+    """The zones used, one entry each: name, kind and caps (``[]`` for none)."""
+    if zones is None:
+        return []
+    out: list[dict[str, Any]] = [{"name": z.name, "kind": "keepout"} for z in zones.keepout]
+    out += [{"name": z.name, "kind": "speed", "max_speed_m_s": z.max_speed_m_s,
+             "speed_percent": z.speed_percent} for z in zones.speed]  # fmt: skip
+    out += [{"name": m.name, "kind": "mask", "keepout": m.has_keepout,
+             "speed": m.has_speed_caps} for m in zones.masks]  # fmt: skip
+    return out
+
+
+def zones_text(zones: Zones | None) -> str:
+    """One line naming the zones used (empty for none)."""
+    if zones is None:
+        return ""
+    parts = [f"{e['kind']} {e['name'] or '(unnamed)'}" for e in zones_json(zones)]
+    return "  zones: " + ", ".join(parts)

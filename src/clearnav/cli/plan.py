@@ -20,12 +20,16 @@ from clearnav.cli._common import (
     add_map_flags,
     add_memory_flags,
     add_quiet_flag,
+    add_zone_flags,
     load_map_of,
     memory_policy,
     output_file,
     plan_stages,
     print_json,
     stage_callback,
+    zones_json,
+    zones_of,
+    zones_text,
 )
 from clearnav.cli._flags import (
     add_params_file,
@@ -39,6 +43,7 @@ from clearnav.errors import InsufficientClearanceError, RequestError
 from clearnav.grid.navmap import ClearanceParams, NavigationMap, navigation_map
 from clearnav.grid.occupancy import OccupancyGrid
 from clearnav.grid.passages import DEFAULT_WIDTH_FACTOR, PathBottlenecks, plan_bottlenecks
+from clearnav.grid.zones import Zones
 from clearnav.params import specs
 from clearnav.planning import (
     PAPER_SAFE_CELLS,
@@ -107,6 +112,7 @@ def register(sub: Any) -> None:
     add_map_flags(p)
     add_planner_options(p)
     add_schema_flags(p, (EscapeParams,), title="start and goal escape")
+    add_zone_flags(p)
     add_params_file(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--plot", type=Path, default=None, metavar="FILE.png",
@@ -276,9 +282,13 @@ def plan_config(args: argparse.Namespace) -> PlanConfig:
 
 
 def build_navmap(
-    grid: OccupancyGrid, config: PlanConfig, progress: ProgressCallback | None = None
+    grid: OccupancyGrid,
+    config: PlanConfig,
+    progress: ProgressCallback | None = None,
+    zones: Zones | None = None,
 ) -> NavigationMap:
-    """The navigation map of a command: its policy, the robot's radius (or the seed's floor)."""
+    """The navigation map of a command: its policy, the robot's radius (or the seed's floor),
+    and the zones of ``--zones``."""
     clearance = config.clearance
     if config.search.compat == "seed" and clearance.d_min is None:
         # The paper's d_min = radius / resolution, on its centre-to-centre Manhattan map.
@@ -286,7 +296,7 @@ def build_navmap(
         clearance = ClearanceParams(metric=clearance.metric, unknown=clearance.unknown,
                                     border=clearance.border, d_min=d_min)  # fmt: skip
     return navigation_map(grid, clearance, robot_radius_m=config.robot.robot_radius_m,
-                          progress=progress)  # fmt: skip
+                          progress=progress, zones=zones)  # fmt: skip
 
 
 def plan_from_args(
@@ -316,7 +326,9 @@ def plan_from_args(
     try:
         with memory_policy(args), stages or plan_stages(args) as lines:
             check_memory(plan_estimate(grid.shape, config.search.planner))
-            nav = build_navmap(grid, config, stage_callback(lines, "distance maps", "lines"))
+            zones = zones_of(args)
+            nav = build_navmap(grid, config, stage_callback(lines, "distance maps", "lines"),
+                               zones)  # fmt: skip
             escapes = escape_endpoints(nav, config.escape, start, goal)
             start = escapes["start"].cell if "start" in escapes else start
             goal = escapes["goal"].cell if "goal" in escapes else goal
@@ -466,6 +478,7 @@ def outcome_json(o: PlanOutcome) -> dict[str, Any]:
         "smooth": o.config.smoothing.smooth,
         **_smoothed_json(o.smoothed),
         "escape": {name: _escape_json(o.grid, e) for name, e in o.escapes.items()},
+        "zones": zones_json(o.nav.zones),
         "bottlenecks": None if o.bottlenecks is None else _bottlenecks_json(o),
         "map": {
             "name": o.grid.name,
@@ -614,6 +627,7 @@ def outcome_text(o: PlanOutcome) -> str:
         f"  start cell {o.start} at {_xy(g, o.start)} m -> goal cell {o.goal} at "
         f"{_xy(g, o.goal)} m",
         f"  floor: {_floor_text(o.nav)}",
+        *([zones_text(o.nav.zones)] if o.nav.zones is not None else []),
         *_escape_text(o),
     ]
     if o.nav2_fit is not None and o.penalty is not None:

@@ -22,6 +22,7 @@ from clearnav.cli._common import (
     add_map_flags,
     add_memory_flags,
     add_quiet_flag,
+    add_zone_flags,
     output_file,
     plan_stages,
     print_json,
@@ -72,6 +73,7 @@ def register(sub: Any) -> None:
     add_schema_flags(p, (ControllerChoice,), title="controller")
     add_schema_flags(p, (SimParams,), title="simulation")
     add_controller_param_flags(p)
+    add_zone_flags(p)
     add_params_file(p)
     add_memory_flags(p)
     add_quiet_flag(p)
@@ -180,6 +182,8 @@ def _report(
         "dt_s": p.dt_s,
         "followed": "grid" if planned.smoothed is None else f"smoothed ({planned.smoothed.mode})",
         "plan": plan,
+        "zones": plan["zones"],
+        "speed_caps": None if result is None else _speed_caps(result),
     }
     if result is None:
         nan = math.nan
@@ -190,6 +194,22 @@ def _report(
             "mean_margin_m": nan, "cross_track_mean_m": nan, "cross_track_max_m": nan, **base,
         }  # fmt: skip
     return {**result.summary(), **base}
+
+
+def _speed_caps(result: SimResult) -> dict[str, Any] | None:
+    """How the run kept the speed zones' caps (None when no pose was in a speed zone)."""
+    caps = result.speed_cap_m_s
+    inside = np.isfinite(caps)
+    if not inside.any():
+        return None
+    v = np.abs(result.trace.v_mps)
+    return {
+        "steps_in_zones": int(np.count_nonzero(inside)),
+        "lowest_cap_m_s": float(caps[inside].min()),
+        "max_speed_in_zones_m_s": float(v[inside].max()),
+        "max_over_cap_m_s": result.speed_over_cap_m_s,
+        "kept": result.speed_over_cap_m_s <= 1e-9,
+    }
 
 
 def _text(r: dict[str, Any]) -> str:
@@ -212,6 +232,14 @@ def _text(r: dict[str, Any]) -> str:
             f"  cross-track error: mean {r['cross_track_mean_m']:.3f} m, max "
             f"{r['cross_track_max_m']:.3f} m",
         ]
+    caps = r.get("speed_caps")
+    if caps is not None:
+        kept = "kept" if caps["kept"] else f"exceeded by {caps['max_over_cap_m_s']:.3g} m/s"
+        lines.append(
+            f"  speed zones: {caps['steps_in_zones']} steps inside, lowest cap "
+            f"{caps['lowest_cap_m_s']:.3g} m/s, top speed there "
+            f"{caps['max_speed_in_zones_m_s']:.3g} m/s ({kept})"
+        )
     if r["outcome"] == "collided":
         lines.append(
             "  collided: the robot stayed in contact too long; each step into an obstacle was "
