@@ -272,7 +272,8 @@ def _write_outputs(
 
         title = f"{controller}: {result.outcome.value} in {result.time_s:.1f} s"
         if args.plot is not None:
-            plot_run(nav, trace, args.plot, executed_clearance_m=result.clearance_m, title=title)
+            plot_run(nav, trace, args.plot, executed_clearance_m=result.clearance_m, title=title,
+                     speed_cap_m_s=result.speed_cap_m_s)  # fmt: skip
         if args.animate is not None:
             animate_run(nav, trace, args.animate, title=title, speed=args.speed)
     if args.bag is not None:

@@ -325,6 +325,7 @@ def plot_run(
     robot_radius_m: float | None = None,
     executed_clearance_m: NDArray[np.float64] | None = None,
     title: str = "",
+    speed_cap_m_s: NDArray[np.float64] | None = None,
 ) -> Path:
     """A static figure: planned vs executed path on the map, speed and clearance over time.
 
@@ -350,6 +351,10 @@ def plot_run(
         (``SimResult.clearance_m``); None leaves the clearance curve out.
     title : str, default ""
         Title of the map panel; empty for "planned vs executed path".
+    speed_cap_m_s : (N,) float64 array, optional
+        The speed zones' cap at each step, m/s, ``inf`` outside them
+        (``SimResult.speed_cap_m_s``); drawn in the speed panel. The map's zones
+        are drawn on the map in any case.
 
     Returns
     -------
@@ -376,6 +381,7 @@ def plot_run(
     ax_v = fig.add_subplot(grid_spec[0, 1])
     ax_c = fig.add_subplot(grid_spec[1, 1], sharex=ax_v)
     _map_axes(ax_map, grid, clearance)
+    zone_key = _figures.draw_zones(ax_map, world.zones)
     path = trace.path_world_m
     ax_map.plot(path[:, 0], path[:, 1], color="white", linestyle="--", linewidth=1.6,
                 label="planned", path_effects=_figures.PLAN_STROKE)  # fmt: skip
@@ -389,9 +395,13 @@ def plot_run(
                             label=f"robot at the end, r = {radius:g} m"))  # fmt: skip
     start, goal = _ends(trace)
     _figures.mark_ends(ax_map, start, goal, markersize=10)
-    _figures.legend_below(ax_map, _figures.map_key(grid), ncol=3)
+    _figures.legend_below(ax_map, [*_figures.map_key(grid), *zone_key], ncol=3)
     ax_map.set_title(title or "planned vs executed path", fontsize=10)
     ax_v.plot(trace.t_s, trace.v_mps, color="#0072b2", label="v (m/s)")
+    if speed_cap_m_s is not None and np.isfinite(speed_cap_m_s).any():
+        cap = np.where(np.isfinite(speed_cap_m_s), speed_cap_m_s, np.nan)
+        ax_v.plot(trace.t_s, cap, color=_figures.SPEED_COLOUR, linewidth=2.0, linestyle="--",
+                  label="speed zone cap (m/s)")  # fmt: skip
     ax_v.plot(trace.t_s, trace.omega_radps, color="#cc79a7", label="ω (rad/s)")
     ax_v.set_ylabel("speed")
     ax_v.legend(fontsize=8, loc="upper right")

@@ -14,6 +14,7 @@ from clearnav.grid.clearance import ClearanceMap
 from clearnav.grid.navmap import NavigationMap
 from clearnav.grid.occupancy import OccupancyGrid
 from clearnav.grid.passages import Passage
+from clearnav.grid.zones import Polygon, Zones
 from clearnav.planning.result import PlanResult
 
 try:
@@ -25,14 +26,15 @@ try:
     from matplotlib.figure import Figure
     from matplotlib.image import AxesImage
     from matplotlib.legend import Legend
-    from matplotlib.patches import Circle, Patch
+    from matplotlib.patches import Circle, Patch, PathPatch
+    from matplotlib.path import Path as MplPath
 except ImportError as exc:  # pragma: no cover - exercised only without the extra
     raise ImportError(
         "clearnav.viz needs matplotlib: install the extra with pip install 'clearnav[viz]'"
     ) from exc
 
-__all__ = ["CLEARANCE_CMAP", "PATH_COLOURS", "agg_figure", "known_view", "mark_passages",
-           "plot_plan"]  # fmt: skip
+__all__ = ["CLEARANCE_CMAP", "PATH_COLOURS", "agg_figure", "draw_zones", "known_view",
+           "mark_passages", "plot_plan"]  # fmt: skip
 
 # Colour-blind-safe (Okabe–Ito), readable on the viridis heat map.
 PATH_COLOURS = ("#ffffff", "#e69f00", "#56b4e9", "#009e73", "#f0e442", "#d55e00", "#cc79a7")
@@ -115,6 +117,110 @@ def draw_obstacles(ax: Axes, grid: OccupancyGrid) -> None:
         vmax=2,
         interpolation="nearest",
     )
+
+
+KEEPOUT_COLOUR = "#d00000"
+SPEED_COLOUR = "#f0a000"
+
+
+def _polygon_path(polygon: Polygon) -> MplPath:
+    """The polygon as one compound path: the outline anticlockwise, holes clockwise."""
+    verts: list[np.ndarray] = []
+    codes: list[int] = []
+    move, line, close = int(MplPath.MOVETO), int(MplPath.LINETO), int(MplPath.CLOSEPOLY)
+    for k, ring in enumerate(polygon.rings):
+        x, y = ring[:, 0], ring[:, 1]
+        area = 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
+        if (area < 0) == (k == 0):  # the outline must turn left, holes right
+            ring = ring[::-1]
+        verts.append(np.vstack([ring, ring[:1]]))
+        codes += [move] + [line] * (len(ring) - 1) + [close]
+    return MplPath(np.vstack(verts), codes)
+
+
+def _cap_label(max_m_s: float | None, percent: float | None) -> str:
+    parts = [] if max_m_s is None else [f"{max_m_s:g} m/s"]
+    parts += [] if percent is None else [f"{percent:g} %"]
+    return "≤ " + " / ".join(parts)
+
+
+def _mask_centres(
+    shape: tuple[int, int], res: float, ox: float, oy: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """The x of a mask's cell centres by column and their y by row, metres."""
+    return ox + (np.arange(shape[1]) + 0.5) * res, oy + (np.arange(shape[0]) + 0.5) * res
+
+
+def draw_zones(
+    ax: Axes, zones: Zones | None, *, max_speed_m_s: float | None = None
+) -> list[Artist]:
+    """Keep-out zones outlined and hatched, speed zones tinted with their cap written in.
+
+    Parameters
+    ----------
+    ax : Axes
+        Axes in map-frame metres.
+    zones : Zones or None
+        The zones (None or empty: nothing is drawn).
+    max_speed_m_s : float, optional
+        The robot's top speed, to label percent caps of masks in m/s.
+
+    Returns
+    -------
+    list of Artist
+        Legend entries for what was drawn.
+    """
+    if zones is None or zones.is_empty:
+        return []
+    key: list[Artist] = []
+    for z in zones.speed:
+        ax.add_patch(PathPatch(_polygon_path(z.polygon), facecolor=SPEED_COLOUR, alpha=0.28,
+                               edgecolor="none", zorder=2))  # fmt: skip
+        ax.add_patch(PathPatch(_polygon_path(z.polygon), facecolor="none", edgecolor=SPEED_COLOUR,
+                               linewidth=1.4, linestyle="--", zorder=2))  # fmt: skip
+        x0, y0, x1, y1 = z.polygon.bounds
+        text = (f"{z.name}: " if z.name else "") + _cap_label(z.max_speed_m_s, z.speed_percent)
+        ax.text(0.5 * (x0 + x1), 0.5 * (y0 + y1), text, ha="center", va="center", fontsize=8,
+                color="#202020", zorder=8, path_effects=_LABEL_STROKE)  # fmt: skip
+    for k in zones.keepout:
+        ax.add_patch(PathPatch(_polygon_path(k.polygon), facecolor="none", hatch="///",
+                               edgecolor=KEEPOUT_COLOUR, linewidth=1.8, zorder=2.5))  # fmt: skip
+        if k.name:
+            x0, y0, x1, y1 = k.polygon.bounds
+            # Above the zone: its middle may be a hole, and the hatching hides text.
+            ax.text(0.5 * (x0 + x1), y1, k.name, ha="center", va="bottom",
+                    fontsize=8, color=KEEPOUT_COLOUR, zorder=8, path_effects=_LABEL_STROKE)  # fmt: skip
+    for m in zones.masks:
+        xs, ys = _mask_centres(m.shape, m.resolution_m, m.origin_x_m, m.origin_y_m)
+        extent = (m.origin_x_m, m.origin_x_m + m.shape[1] * m.resolution_m,
+                  m.origin_y_m, m.origin_y_m + m.shape[0] * m.resolution_m)  # fmt: skip
+        if m.has_speed_caps:
+            try:
+                caps = m.caps_m_s(max_speed_m_s)
+            except ClearnavError:  # a percent cap and no top speed: tint it, label none
+                caps = np.where(np.isfinite(m.caps_m_s(1.0)), np.nan, np.inf)
+            tint = np.ma.masked_where(~np.isfinite(caps) | m.keepout, np.ones(m.shape))
+            ax.imshow(tint, origin="lower", extent=extent, cmap=ListedColormap([SPEED_COLOUR]),
+                      alpha=0.28, interpolation="nearest", zorder=2)  # fmt: skip
+            finite = caps[np.isfinite(caps)]
+            if finite.size:
+                yy, xx = np.nonzero(np.isfinite(caps))
+                ax.text(float(xs[xx].mean()), float(ys[yy].mean()),
+                        (f"{m.name}: " if m.name else "") + f"≤ {float(finite.min()):.3g} m/s",
+                        ha="center", va="center", fontsize=8, zorder=8,
+                        path_effects=_LABEL_STROKE)  # fmt: skip
+        if m.has_keepout:
+            ax.contourf(xs, ys, m.keepout.astype(float), levels=[0.5, 1.5], colors="none",
+                        hatches=["xx"], zorder=2.5)  # fmt: skip
+            ax.contour(xs, ys, m.keepout.astype(float), levels=[0.5], colors=KEEPOUT_COLOUR,
+                       linewidths=1.4, zorder=2.5)  # fmt: skip
+    if zones.keepout or any(m.has_keepout for m in zones.masks):
+        key.append(Patch(facecolor="none", edgecolor=KEEPOUT_COLOUR, hatch="///",
+                         label="keep-out zone"))  # fmt: skip
+    if zones.speed or any(m.has_speed_caps for m in zones.masks):
+        key.append(Patch(facecolor=SPEED_COLOUR, alpha=0.4, edgecolor=SPEED_COLOUR,
+                         linestyle="--", label="speed zone (cap)"))  # fmt: skip
+    return key
 
 
 def map_key(grid: OccupancyGrid) -> list[Artist]:
@@ -299,6 +405,7 @@ def plot_plan(
     image = draw_clearance(ax, grid, clearance)
     fig.colorbar(image, ax=ax, label="clearance to nearest obstacle (m)", shrink=0.85)
     draw_obstacles(ax, grid)
+    zone_key = draw_zones(ax, world.zones) if isinstance(world, NavigationMap) else []
     for k, (label, result) in enumerate(paths.items()):
         if not result.found:
             ax.plot([], [], color=PATH_COLOURS[k % len(PATH_COLOURS)], label=f"{label}: no path")
@@ -356,6 +463,6 @@ def plot_plan(
     ax.set_ylim(max(y0, extent[2]), min(y1, extent[3]))
     orient(ax, grid)
     ax.set_title(title or grid.name or "plan")
-    legend_below(ax, [*robot, *map_key(grid)])
+    legend_below(ax, [*robot, *map_key(grid), *zone_key])
     fig.tight_layout()
     return save(fig, out, tight=True)
