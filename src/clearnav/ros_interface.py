@@ -79,6 +79,7 @@ __all__ = [
     "ParamGroup",
     "QosSpec",
     "ServiceSpec",
+    "ZoneParams",
     "node_parameter_specs",
 ]
 
@@ -137,6 +138,8 @@ TOPICS: Mapping[str, Endpoint] = MappingProxyType(
             Endpoint("/goal_pose", "geometry_msgs/msg/PoseStamped", DEFAULT_QOS, MAP_FRAME),
             Endpoint("/vis_path", "nav_msgs/msg/Path", DEFAULT_QOS, MAP_FRAME),
             Endpoint("/clearance_map", "nav_msgs/msg/OccupancyGrid", MAP_QOS, MAP_FRAME),
+            # A keep-out mask as Nav2's KeepoutFilter reads one: value 100 = keep-out.
+            Endpoint("/keepout_zones", "nav_msgs/msg/OccupancyGrid", MAP_QOS, MAP_FRAME),
             Endpoint("/odom", "nav_msgs/msg/Odometry", DEFAULT_QOS, ODOM_FRAME),
             Endpoint("/cmd_vel", "geometry_msgs/msg/Twist", DEFAULT_QOS),
             Endpoint("/tf", "tf2_msgs/msg/TFMessage", TF_QOS),
@@ -205,6 +208,23 @@ class MapServerParams:
 
 
 @dataclass(frozen=True, kw_only=True)
+class ZoneParams:
+    """The planner's keep-out and speed zones from a file (``/keepout_zones`` adds a mask)."""
+
+    zones_file: str = param(
+        "", help="keep-out and speed zones in the map frame: a YAML zone layer, GeoJSON or a "
+        "Nav2 costmap-filter mask YAML (clearnav.maps.load_zones); empty for none",
+    )  # fmt: skip
+    zones_filter_info: str = param(
+        "", help="the CostmapFilterInfo of a mask zones_file (a costmap_filter_info_server "
+        "parameter file); empty: a keep-out mask",
+    )  # fmt: skip
+
+    def __post_init__(self) -> None:
+        check(self)
+
+
+@dataclass(frozen=True, kw_only=True)
 class FollowerParams:
     """When the path follower stops for want of odometry, and how often it commands."""
 
@@ -267,7 +287,7 @@ MAP_SERVER = NodeInterface("clearnav_map_server", ("/map",), (), (), (ParamGroup
 PLANNER = NodeInterface(
     "clearnav_planner",
     ("/vis_path", "/clearance_map"),
-    ("/map", "/initialpose", "/goal_pose", "/odom"),
+    ("/map", "/initialpose", "/goal_pose", "/odom", "/keepout_zones"),
     (ServiceSpec("/clearnav_planner/make_plan", "nav_msgs/srv/GetPlan"),),
     (
         ParamGroup(SearchParams),
@@ -279,6 +299,7 @@ PLANNER = NodeInterface(
         # escapes its start by default, its goal only when asked (as the command line).
         ParamGroup(EscapeParams, defaults=(("escape_start", True),)),
         ParamGroup(ReplanParams),
+        ParamGroup(ZoneParams),
     ),
 )
 FOLLOWER = NodeInterface(

@@ -78,6 +78,10 @@ clearnav_planner:
     rejoin_distance: 0.3
     # a replacement counts as a path flip when the new path runs farther than this from the rest of the old one (Hausdorff distance) [m] (in (0, 1e+06]); default: 0.5
     flip_distance: 0.5
+    # keep-out and speed zones in the map frame: a YAML zone layer, GeoJSON or a Nav2 costmap-filter mask YAML (clearnav.maps.load_zones); empty for none; default: '' (none: required)
+    zones_file: ''
+    # the CostmapFilterInfo of a mask zones_file (a costmap_filter_info_server parameter file); empty: a keep-out mask; default: '' (none: required)
+    zones_filter_info: ''
 
 clearnav_follower:
   ros__parameters:

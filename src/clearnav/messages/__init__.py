@@ -45,6 +45,7 @@ from clearnav.messages._grid import (
     grid_to_msg,
     grid_values,
     msg_to_grid,
+    msg_to_keepout_zones,
 )
 from clearnav.messages._path import msg_to_path, path_to_msg, path_yaws
 from clearnav.messages._types import MessageTypes, rclpy_types, rosbags_types
@@ -60,6 +61,7 @@ __all__ = [
     "header_msg",
     "joint_state_msg",
     "msg_to_grid",
+    "msg_to_keepout_zones",
     "msg_to_path",
     "msg_to_twist",
     "ns_to_stamp",

@@ -22,6 +22,7 @@ from clearnav import _validate
 from clearnav.errors import MapFormatError, ParameterError
 from clearnav.grid.navmap import NavigationMap
 from clearnav.grid.occupancy import OccupancyGrid
+from clearnav.grid.zones import ZoneMask, Zones
 from clearnav.messages._geometry import header_msg, ns_to_stamp, pose_msg
 from clearnav.messages._types import MessageTypes
 
@@ -186,6 +187,38 @@ def msg_to_grid(
         unknown=cells == -1,
         name=name,
     )
+
+
+def msg_to_keepout_zones(msg: Any, *, name: str = "/keepout_zones") -> Zones:
+    """A keep-out mask (``nav_msgs/OccupancyGrid``) as zones: a cell is keep-out at value 100.
+
+    Nav2's KeepoutFilter turns a mask value ``v`` into the cost ``round(v·254/100)``,
+    and only 100 reaches the lethal cost (:mod:`clearnav.maps.zones`), so exactly
+    the cells of value 100 are kept out; 0..99 and -1 (unknown) are not. The mask
+    keeps its own resolution and origin (it need not match the map's).
+
+    Parameters
+    ----------
+    msg : nav_msgs/OccupancyGrid
+        The mask, in the map frame (from rclpy, rosbags or anything with the
+        same fields).
+    name : str, default "/keepout_zones"
+        The zone mask's name, for messages and figures.
+
+    Returns
+    -------
+    Zones
+        One :class:`~clearnav.grid.ZoneMask` of keep-out cells.
+
+    Raises
+    ------
+    MapFormatError
+        The message is malformed (as for :func:`msg_to_grid`).
+    """
+    grid = msg_to_grid(msg, name=name, occupied_threshold=100)
+    mask = ZoneMask(grid.occupied, resolution_m=grid.resolution_m, origin_x_m=grid.origin_x_m,
+                    origin_y_m=grid.origin_y_m, name=name)  # fmt: skip
+    return Zones(masks=(mask,), name=name)
 
 
 def clearance_to_msg(

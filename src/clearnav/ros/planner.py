@@ -36,6 +36,18 @@ RViz's; the node keeps serving. A malformed /map (zero resolution, a data length
 that is not width × height) is refused in the log; planning goes on with the
 previous map.
 
+Keep-out and speed zones: the ``zones_file`` parameter (a YAML zone layer, GeoJSON
+or a Nav2 mask YAML, :func:`~clearnav.maps.load_zones`, with ``zones_filter_info``
+for a mask) and the latest ``/keepout_zones`` (a ``nav_msgs/OccupancyGrid`` keep-out
+mask in the map frame, transient-local like /map, read as Nav2's KeepoutFilter reads
+a mask: a cell of value 100 is keep-out, every other value is not;
+:func:`~clearnav.messages.msg_to_keepout_zones`) add up. Keep-out cells are blocked
+before the clearance transforms, so plans keep the robot's disc and margin out of
+them; a start inside one is escaped like a start inside the floor. A new
+``/keepout_zones`` (or ``zones_file``) rebuilds the navigation map and replans; a
+malformed one is refused in the log and the previous zones stay. An empty mask
+(no cell at 100) clears the topic's zones.
+
 Parameters: :class:`~clearnav.planning.SearchParams`,
 :class:`~clearnav.planning.PenaltyParams`, :class:`~clearnav.planning.SmoothingParams`
 (``smooth``: the published path is the smoothed one), :class:`~clearnav.grid.ClearanceParams`
@@ -62,7 +74,15 @@ from clearnav.errors import ClearnavError
 from clearnav.grid.continuous import ClearanceField
 from clearnav.grid.navmap import ClearanceParams, NavigationMap, navigation_map
 from clearnav.grid.occupancy import OccupancyGrid
-from clearnav.messages import clearance_to_msg, msg_to_grid, path_to_msg, pose_to_xy_yaw
+from clearnav.grid.zones import Zones
+from clearnav.maps.zones import load_zones
+from clearnav.messages import (
+    clearance_to_msg,
+    msg_to_grid,
+    msg_to_keepout_zones,
+    path_to_msg,
+    pose_to_xy_yaw,
+)
 from clearnav.planning.escape import Escape, EscapeParams, escape_cell
 from clearnav.planning.params import PenaltyParams, SearchParams
 from clearnav.planning.registry import GridPlanner, plan
@@ -74,12 +94,13 @@ from clearnav.robot.params import RobotParams
 from clearnav.ros._node import message_types, now_ns, run_node
 from clearnav.ros.params import NodeParameters
 from clearnav.ros.qos import topic_qos
-from clearnav.ros_interface import MAP_FRAME, ODOM_FRAME, PLANNER
+from clearnav.ros_interface import MAP_FRAME, ODOM_FRAME, PLANNER, ZoneParams
 
 __all__ = ["PlanRefusedError", "Planner", "main"]
 
 _SERVICE = PLANNER.services[0].name
 _NAV_PARAMS = {"robot_radius", "clearance", "unknown", "border", "safety_margin", "d_min"}
+_ZONE_PARAMS = {"zones_file", "zones_filter_info"}
 
 
 class PlanRefusedError(Exception):
@@ -109,6 +130,15 @@ class Planner(Node):
         self.keeper: PathKeeper | None = None
         # The endpoints the last plan moved out of the floor, by name (for tests and logs).
         self.last_escapes: dict[str, Escape] = {}
+        # The zones of zones_file (loaded on first use, again when the parameter changes)
+        # and of the latest /keepout_zones; both go into the navigation map.
+        self._file_zones: Zones | None = None
+        self._topic_zones: Zones | None = None
+        # Both merged, kept as one object (the map cache tells zones apart by identity);
+        # stale when either part changes.
+        self._zones: Zones | None = None
+        self._zones_stale = True
+        self._file_zones_stale = True
         self._path_pub = self.create_publisher(
             self._types.Path, "/vis_path", topic_qos("/vis_path")
         )
@@ -122,6 +152,8 @@ class Planner(Node):
         )  # fmt: skip
         self.create_subscription(PoseStamped, "/goal_pose", self._on_goal, topic_qos("/goal_pose"))
         self.create_subscription(Odometry, "/odom", self._on_odom, topic_qos("/odom"))
+        self.create_subscription(OccupancyGridMsg, "/keepout_zones", self._on_keepout,
+                                 topic_qos("/keepout_zones"))  # fmt: skip
         self.create_service(GetPlan, _SERVICE, self._on_get_plan)
 
     @property
@@ -146,6 +178,41 @@ class Planner(Node):
         self.grid = grid
         self._nav = None
         self._replan("map")
+
+    def _on_keepout(self, msg: Any) -> None:
+        frame = getattr(getattr(msg, "header", None), "frame_id", MAP_FRAME) or MAP_FRAME
+        try:
+            if frame != MAP_FRAME:
+                raise ClearnavError(f"the mask is in frame {frame!r}, not {MAP_FRAME!r}")
+            zones = msg_to_keepout_zones(msg)
+        except ClearnavError as exc:
+            self.get_logger().error(f"refused /keepout_zones: {exc} (the previous zones stay)")
+            return
+        self._topic_zones = zones if zones.masks[0].has_keepout else None
+        self._zones_stale = True
+        cells = int(zones.masks[0].keepout.sum())
+        self.get_logger().info(f"/keepout_zones: {cells} keep-out cells")
+        self._nav = None
+        self._replan("keep-out zones")
+
+    @property
+    def zones(self) -> Zones | None:
+        """The zones planned with: ``zones_file``'s and ``/keepout_zones``' (None: none)."""
+        if self._file_zones_stale:
+            p = self._params.get(ZoneParams)
+            self._file_zones = None
+            if p.zones_file:
+                info = p.zones_filter_info or None
+                self._file_zones = load_zones(p.zones_file, filter_info=info)
+            self._file_zones_stale = False
+            self._zones_stale = True
+        if self._zones_stale:
+            parts = [z for z in (self._file_zones, self._topic_zones) if z is not None]
+            self._zones = (
+                None if not parts else parts[0] if len(parts) == 1 else parts[0].merged(parts[1])
+            )
+            self._zones_stale = False
+        return self._zones
 
     def _on_initial_pose(self, msg: Any) -> None:
         try:
@@ -184,7 +251,9 @@ class Planner(Node):
         return response
 
     def _params_changed(self, names: set[str]) -> None:
-        if names & _NAV_PARAMS:
+        if names & _ZONE_PARAMS:
+            self._file_zones_stale = True
+        if names & (_NAV_PARAMS | _ZONE_PARAMS):
             self._nav = None
         self._planner = None
 
@@ -197,7 +266,7 @@ class Planner(Node):
         if self._nav is None:
             radius = self._params.get(RobotParams).robot_radius_m
             nav = navigation_map(self.grid, self._params.get(ClearanceParams),
-                                 robot_radius_m=radius)  # fmt: skip
+                                 robot_radius_m=radius, zones=self.zones)  # fmt: skip
             self._nav = nav
             self._clearance_pub.publish(
                 clearance_to_msg(self._types, nav, stamp_ns=now_ns(self), frame_id=MAP_FRAME)

@@ -1,0 +1,130 @@
+"""The planner's zones against real rclpy: the ``zones_file`` parameter and ``/keepout_zones``.
+
+One map server (the clearance scenario ``corridor``), one planner started with a zone file and
+one probe node, on their own rclpy context and executor. Every wait has a deadline.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+import rclpy
+from geometry_msgs.msg import PoseStamped, PoseWithCovarianceStamped
+from nav_msgs.msg import OccupancyGrid as OccupancyGridMsg
+from nav_msgs.msg import Path as PathMsg
+from rclpy.context import Context
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.parameter import Parameter
+
+from clearnav.grid import KeepoutZone, OccupancyGrid, Zones, path_enters_keepout
+from clearnav.maps import load_map
+from clearnav.messages import grid_to_msg, msg_to_path, pose_stamped_msg, rclpy_types
+from clearnav.ros.map_server import MapServer
+from clearnav.ros.planner import Planner
+from clearnav.ros.qos import topic_qos
+from tests.ros.harness import spin_until
+
+MAP = "scenario:corridor"
+START = (1.0, 5.2)
+GOAL = (13.0, 0.8)
+WAIT_S = 15.0
+TYPES = rclpy_types()
+# Across the straight line from the start to the corridor's mouth, in the left room.
+DOCK = [[1.5, 3.5], [3.2, 3.5], [3.2, 4.8], [1.5, 4.8]]
+LAYER = f"keepout:\n  - name: dock\n    polygon: {DOCK}\n"
+
+
+@pytest.fixture(scope="module")
+def nodes(private_netns: dict[str, str], tmp_path_factory: pytest.TempPathFactory) -> Iterator[Any]:
+    zone_file = tmp_path_factory.mktemp("zones") / "zones.yaml"
+    zone_file.write_text(LAYER)
+    context = Context()
+    rclpy.init(context=context)
+    executor = SingleThreadedExecutor(context=context)
+    made: list[Any] = []
+    try:
+        probe = rclpy.create_node("zones_probe", context=context)
+        made.append(probe)
+        executor.add_node(probe)
+        server = MapServer(context=context,
+                           parameter_overrides=[Parameter("yaml_filename", value=MAP)])  # fmt: skip
+        made.append(server)
+        executor.add_node(server)
+        planner = Planner(context=context, parameter_overrides=[
+            Parameter("zones_file", value=str(zone_file))])  # fmt: skip
+        made.append(planner)
+        executor.add_node(planner)
+        paths: list[Any] = []
+        probe.create_subscription(PathMsg, "/vis_path", paths.append, topic_qos("/vis_path"))
+        pubs = {
+            "/goal_pose": probe.create_publisher(PoseStamped, "/goal_pose", topic_qos("/goal_pose")),
+            "/initialpose": probe.create_publisher(PoseWithCovarianceStamped, "/initialpose",
+                                                   topic_qos("/initialpose")),
+            "/keepout_zones": probe.create_publisher(OccupancyGridMsg, "/keepout_zones",
+                                                     topic_qos("/keepout_zones")),
+        }  # fmt: skip
+        assert spin_until(None, lambda: planner.grid is not None
+                          and all(p.get_subscription_count() > 0 for p in pubs.values()),
+                          WAIT_S, executor=executor)  # fmt: skip
+        yield executor, planner, pubs, paths, zone_file
+    finally:
+        executor.shutdown()
+        for node in reversed(made):
+            node.destroy_node()
+        rclpy.try_shutdown(context=context)
+
+
+def _wait_path(executor: Any, paths: list[Any], before: int) -> Any:
+    assert spin_until(None, lambda: len(paths) > before, WAIT_S, executor=executor), "no path"
+    return paths[-1]
+
+
+def _mask(grid: OccupancyGrid, x0_m: float, x1_m: float, y1_m: float = 1e9) -> Any:
+    """A keep-out mask of the map's geometry: value 100 between x0 and x1, below y1."""
+    occ = np.zeros(grid.shape, dtype=bool)
+    xs = grid.origin_x_m + (np.arange(grid.width) + 0.5) * grid.resolution_m
+    ys = grid.origin_y_m + (np.arange(grid.height) + 0.5) * grid.resolution_m
+    occ[np.ix_(ys < y1_m, (xs > x0_m) & (xs < x1_m))] = True
+    msg = grid_to_msg(TYPES, OccupancyGrid(occ, resolution_m=grid.resolution_m), frame_id="map")
+    return msg
+
+
+def test_the_zone_file_and_the_keepout_topic_are_planned_around(nodes: Any) -> None:
+    executor, planner, pubs, paths, zone_file = nodes
+    pose = PoseWithCovarianceStamped()
+    pose.header.frame_id = "map"
+    pose.pose.pose.position.x, pose.pose.pose.position.y = START
+    pose.pose.pose.orientation.w = 1.0
+    pubs["/initialpose"].publish(pose)
+    assert spin_until(None, lambda: planner.start == START, WAIT_S, executor=executor)
+    before = len(paths)
+    pubs["/goal_pose"].publish(pose_stamped_msg(TYPES, *GOAL, 0.0, frame_id="map"))
+    got = msg_to_path(_wait_path(executor, paths, before))
+    dock = Zones(keepout=(KeepoutZone(DOCK),))
+    assert len(got) > 10 and not path_enters_keepout(dock, got)
+    assert planner.navigation_map().keepout.any()
+    # The straight way through the dock would have been shorter: the zone made the detour.
+    assert planner.zones is not None and planner.zones.keepout[0].name == "dock"
+
+    # A keep-out mask across the corridor: no way through, the path is cleared.
+    grid = load_map(MAP)
+    before = len(paths)
+    pubs["/keepout_zones"].publish(_mask(grid, 6.0, 6.5))
+    assert len(_wait_path(executor, paths, before).poses) == 0
+    assert planner.zones is not None and len(planner.zones.masks) == 1
+    # A mask across the lower half of the far room: a path again, round its top.
+    before = len(paths)
+    pubs["/keepout_zones"].publish(_mask(grid, 11.6, 11.9, 2.0))
+    got = msg_to_path(_wait_path(executor, paths, before))
+    assert len(got) > 10
+    assert not np.any((got[:, 0] > 11.6 - 0.3) & (got[:, 0] < 11.9 + 0.3) & (got[:, 1] < 2.0))
+    # An empty mask clears the topic's zones; the file's stay.
+    before = len(paths)
+    pubs["/keepout_zones"].publish(_mask(grid, -1.0, -0.5))
+    got = msg_to_path(_wait_path(executor, paths, before))
+    assert planner.zones is not None and not planner.zones.masks and len(got) > 10
+    assert Path(zone_file).exists()
