@@ -51,9 +51,11 @@ def test_plan_goes_round_a_keepout_layer_and_lists_the_zones(
     assert code == 0 and not path_enters_keepout(BARRIER, zoned["path_world"])
     assert zoned["length_m"] > plain["length_m"] + 1.0
     assert zoned["zones"] == [
-        {"name": "barrier", "kind": "keepout"},
-        {"name": "slow", "kind": "speed", "max_speed_m_s": 0.2, "speed_percent": None},
-    ]
+        {"name": "barrier", "kind": "keepout", "holes": [],
+         "polygon": [[1.4, 0.0], [1.6, 0.0], [1.6, 1.4], [1.4, 1.4]]},
+        {"name": "slow", "kind": "speed", "max_speed_m_s": 0.2, "speed_percent": None,
+         "holes": [], "polygon": [[2.0, 0.0], [3.0, 0.0], [3.0, 2.0], [2.0, 2.0]]},
+    ]  # fmt: skip
     code, _, err = _run(capsys, "plan", str(room), "--start", "30", "5", "--goal", "50", "10",
                         *ROBOT, "--zones", str(layer))  # fmt: skip
     assert code == 2 and "inside keep-out zone 'barrier'" in err

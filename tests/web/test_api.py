@@ -23,6 +23,7 @@ from PIL import Image
 
 from clearnav.cli.main import main
 from clearnav.control import CONTROLLER_FLAGS
+from clearnav.grid import KeepoutZone, Zones, path_enters_keepout
 from clearnav.maps import get_scenario
 from clearnav.params import specs
 from clearnav.planning import PLANNERS
@@ -398,3 +399,26 @@ def test_an_internal_error_is_a_500_without_a_traceback(monkeypatch: pytest.Monk
     r = c.post("/api/plan", json=OPEN_WORLD)
     assert r.status_code == 500
     assert r.json() == {"error": "internal error (RuntimeError); the request was not served"}
+
+
+def test_a_plan_request_takes_zones_and_the_answer_carries_them(client: TestClient) -> None:
+    dock = [[-2.0, -2.0], [2.0, -2.0], [2.0, 2.0], [-2.0, 2.0]]
+    layer = {"keepout": [{"name": "dock", "polygon": dock}]}
+    r = client.post("/api/plan", json={**OPEN_WORLD, "zones": layer})
+    assert r.status_code == 200, r.text
+    body = r.json()
+    assert body["status"] == "found"
+    assert body["zones"] == [{"name": "dock", "kind": "keepout", "polygon": dock, "holes": []}]
+    zones = Zones(keepout=(KeepoutZone(dock),))
+    assert not path_enters_keepout(zones, body["path_world"])
+    geojson = {"type": "FeatureCollection", "features": [{
+        "type": "Feature", "properties": {"type": "keepout", "name": "dock"},
+        "geometry": {"type": "Polygon", "coordinates": [[*dock, dock[0]]]}}]}  # fmt: skip
+    r = client.post("/api/plan", json={**OPEN_WORLD, "zones": geojson})
+    assert r.status_code == 200 and r.json()["path_world"] == body["path_world"]
+    bad = client.post(
+        "/api/plan", json={**OPEN_WORLD, "zones": {"keepout": [{"polygon": [[0, 0]]}]}}
+    )
+    assert bad.status_code == 400 and "zones" in bad.text and "keepout[0]" in bad.text
+    assert "clearnav-zones-" not in bad.text  # the server's temporary path stays private
+    assert client.post("/api/plan", json={**OPEN_WORLD, "zones": [1]}).status_code == 400

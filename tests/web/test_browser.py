@@ -8,6 +8,7 @@ text. Screenshots of each step go to out/web-artifacts/ (see conftest.py) to be 
 
 from __future__ import annotations
 
+import json
 import math
 import re
 from pathlib import Path
@@ -296,3 +297,26 @@ def test_a_moved_start_and_the_paths_bottlenecks_are_shown(
     )
     pixels = {tuple(rgba[i : i + 3]) for i in range(0, len(rgba), 4)}
     assert COLOURS[1] in pixels, pixels
+
+
+def test_a_zones_file_is_sent_with_the_plan_and_drawn(
+    page: Page, live_server: str, artifacts: Path, tmp_path: Path
+) -> None:
+    dock = [[-3.0, -3.0], [3.0, -3.0], [3.0, 3.0], [-3.0, 3.0]]
+    layer = {"keepout": [{"name": "dock", "polygon": dock}],
+             "speed": [{"name": "slow", "max_speed_m_s": 0.2,
+                        "polygon": [[4.0, 4.0], [8.0, 4.0], [8.0, 8.0], [4.0, 8.0]]}]}  # fmt: skip
+    file = tmp_path / "zones.json"
+    file.write_text(json.dumps(layer))
+    open_page(page, live_server)
+    page.get_by_test_id("zones-file").set_input_files(str(file))
+    place_start_goal(page, (-8.9, -8.9), (9.1, 9.1))
+    settle(page)
+    page.screenshot(path=str(artifacts / "06-zones.png"))
+    body = {"map": OPEN_WORLD, "start": page_pose(page, "start"), "goal": page_pose(page, "goal"),
+            "params": {}, "zones": layer}  # fmt: skip
+    api = api_plan(live_server, body).json()
+    assert api["status"] == "found" and [z["name"] for z in api["zones"]] == ["dock", "slow"]
+    assert_metrics_match(page, 1, api)
+    assert_path_drawn(page, api["path_world"], [], COLOURS[1])
+    expect(page.get_by_test_id("error")).to_be_hidden()

@@ -282,7 +282,7 @@ def zones_of(args: Any) -> Zones | None:
 
     files: list[Path] = list(getattr(args, "zones", None) or [])
     infos: list[Path] = list(getattr(args, "zone_filter_info", None) or [])
-    if not files:
+    if not files and not getattr(args, "zone_layers", None):
         if infos:
             raise UsageError("--zone-filter-info needs a Nav2 mask given with --zones")
         return None
@@ -293,20 +293,32 @@ def zones_of(args: Any) -> Zones | None:
             "give one per mask, in the order of the masks"
         )
     paired = dict(zip(masks, infos, strict=False))
+    # Zones already read (the workbench's, from its request), then the files'.
+    layers: list[Zones] = list(getattr(args, "zone_layers", None) or ())
+    layers += [load_zones(f, filter_info=paired.get(f)) for f in files]
     zones: Zones | None = None
-    for f in files:
-        z = load_zones(f, filter_info=paired.get(f))
+    for z in layers:
         zones = z if zones is None else zones.merged(z)
     return zones
 
 
 def zones_json(zones: Zones | None) -> list[dict[str, Any]]:
-    """The zones used, one entry each: name, kind and caps (``[]`` for none)."""
+    """The zones used, one entry each: name, kind, caps and a polygon's rings (``[]`` for none).
+
+    A polygon zone carries ``polygon`` (its outline, ``[[x, y], ...]`` metres) and
+    ``holes``; a mask carries whether it keeps out and whether it caps.
+    """
     if zones is None:
         return []
-    out: list[dict[str, Any]] = [{"name": z.name, "kind": "keepout"} for z in zones.keepout]
+
+    def rings(z: Any) -> dict[str, Any]:
+        p = z.polygon
+        return {"polygon": p.exterior.tolist(), "holes": [h.tolist() for h in p.holes]}
+
+    out: list[dict[str, Any]] = [{"name": z.name, "kind": "keepout", **rings(z)}
+                                 for z in zones.keepout]  # fmt: skip
     out += [{"name": z.name, "kind": "speed", "max_speed_m_s": z.max_speed_m_s,
-             "speed_percent": z.speed_percent} for z in zones.speed]  # fmt: skip
+             "speed_percent": z.speed_percent, **rings(z)} for z in zones.speed]  # fmt: skip
     out += [{"name": m.name, "kind": "mask", "keepout": m.has_keepout,
              "speed": m.has_speed_caps} for m in zones.masks]  # fmt: skip
     return out

@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import csv
 import io
+import json
 import math
 import re
 import tempfile
@@ -31,6 +32,8 @@ from clearnav.cli._flags import resolve
 from clearnav.cli.plan import PlanOutcome, outcome_json, plan_from_args
 from clearnav.control import make_controller
 from clearnav.errors import ClearnavError, MemoryLimitError
+from clearnav.grid.zones import Zones
+from clearnav.maps.zones import load_zones
 from clearnav.planning.cache import PlannerCache
 from clearnav.robot import RobotState
 from clearnav.sim import SimParams, SimResult, simulate
@@ -97,7 +100,7 @@ def query_of(
     """
     if not isinstance(body, Mapping):
         raise WebError(400, f"the request body must be a JSON object, got {type(body).__name__}")
-    known_keys = {"map", "start", "goal", "cells", "params"}
+    known_keys = {"map", "start", "goal", "cells", "params", "zones"}
     stray = sorted(set(body) - known_keys)
     if stray:
         raise WebError(400, f"unknown key {', '.join(map(repr, stray))}; a request has "
@@ -137,7 +140,28 @@ def query_of(
                             f"{limits.max_expansions}")  # fmt: skip
     args.map = entry.id
     args.start, args.goal, args.world = start, goal, not cells
+    if body.get("zones") is not None:
+        args.zone_layers = (_zones_of(body["zones"]),)
     return Query(entry, args, planners=planners)
+
+
+def _zones_of(value: Any) -> Zones:
+    """A request's ``zones``: a GeoJSON FeatureCollection or a zone layer, as a JSON object.
+
+    Read by :func:`~clearnav.maps.load_zones` from a private temporary file, so the
+    rules and their wording are the command line's (the file is called ``zones``).
+    """
+    if not isinstance(value, Mapping):
+        raise WebError(400, "zones must be a JSON object: a GeoJSON FeatureCollection, or a zone "
+                            f"layer with keepout and speed lists; got {type(value).__name__}")  # fmt: skip
+    suffix = ".geojson" if value.get("type") == "FeatureCollection" else ".yaml"
+    with tempfile.TemporaryDirectory(prefix="clearnav-zones-") as folder:
+        file = Path(folder) / f"zones{suffix}"
+        file.write_text(json.dumps(value), encoding="utf-8")  # JSON is YAML too
+        try:
+            return load_zones(file)
+        except ClearnavError as exc:
+            raise WebError(400, str(exc).replace(str(file), "zones")) from None
 
 
 def _answer(fn: Any, *args: Any) -> Any:

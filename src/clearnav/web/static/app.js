@@ -30,6 +30,7 @@
     image: null,
     clearance: null,
     clearanceKey: "",
+    zones: null, // the zones file's JSON, sent with each request
     view: { cx: 0, cy: 0, scale: 20 }, // centre (m) and pixels per metre
     start: null, // {x, y, yaw}
     goal: null,
@@ -309,6 +310,65 @@
     }
   }
 
+  // Keep-out zones outlined in red and hatched, speed zones tinted orange with their cap
+  // (the answer's polygons; masks have no outline to draw).
+  function zonePath(z) {
+    ctx.beginPath();
+    for (const ring of [z.polygon, ...(z.holes || [])]) {
+      ring.forEach(([x, y], k) => {
+        const [px, py] = toPx(x, y);
+        if (k === 0) ctx.moveTo(px, py);
+        else ctx.lineTo(px, py);
+      });
+      ctx.closePath();
+    }
+  }
+
+  function hatch(colour) {
+    const tile = document.createElement("canvas");
+    tile.width = tile.height = 8;
+    const t = tile.getContext("2d");
+    t.strokeStyle = colour;
+    t.lineWidth = 1.5;
+    t.beginPath();
+    t.moveTo(0, 8);
+    t.lineTo(8, 0);
+    t.stroke();
+    return ctx.createPattern(tile, "repeat");
+  }
+
+  function drawZones(zones) {
+    for (const z of zones || []) {
+      if (!z.polygon) continue;
+      ctx.save();
+      zonePath(z);
+      const keep = z.kind === "keepout";
+      ctx.fillStyle = keep ? hatch("#d00000") : "rgba(240, 160, 0, 0.3)";
+      ctx.fill("evenodd");
+      ctx.strokeStyle = keep ? "#d00000" : "#f0a000";
+      ctx.lineWidth = keep ? 2 : 1.5;
+      if (!keep) ctx.setLineDash([6, 4]);
+      ctx.stroke();
+      const xs = z.polygon.map((p) => p[0]);
+      const ys = z.polygon.map((p) => p[1]);
+      const caps = [z.max_speed_m_s != null ? `${z.max_speed_m_s} m/s` : "",
+        z.speed_percent != null ? `${z.speed_percent} %` : ""].filter(Boolean).join(" / ");
+      const text = keep ? z.name : `${z.name ? z.name + ": " : ""}≤ ${caps}`;
+      if (text) {
+        const [px, py] = toPx((Math.min(...xs) + Math.max(...xs)) / 2, (Math.min(...ys) + Math.max(...ys)) / 2);
+        ctx.font = "bold 11px 'DejaVu Sans', sans-serif";
+        ctx.textAlign = "center";
+        ctx.lineWidth = 3;
+        ctx.setLineDash([]);
+        ctx.strokeStyle = "#fff";
+        ctx.strokeText(text, px, py);
+        ctx.fillStyle = keep ? "#d00000" : "#202020";
+        ctx.fillText(text, px, py);
+      }
+      ctx.restore();
+    }
+  }
+
   function drawRobot() {
     const sim = state.sim;
     if (!sim) return;
@@ -360,6 +420,8 @@
     ctx.lineWidth = 1;
     ctx.strokeRect(x0, y0, w, h);
     drawGrid(e);
+    const answered = state.cards.find((c) => c.result && c.result.zones);
+    if (answered) drawZones(answered.result.zones);
     for (const card of state.cards) {
       if (!card.result) continue;
       if (card.result.smoothed) {
@@ -656,12 +718,28 @@
   }
 
   function planRequest(card) {
-    return {
+    const request = {
       map: state.map.id,
       start: [state.start.x, state.start.y],
       goal: [state.goal.x, state.goal.y],
       params: paramsOf(card),
     };
+    if (state.zones) request.zones = state.zones;
+    return request;
+  }
+
+  // A zones file read in the page and sent with every request (the server keeps nothing).
+  async function loadZones(event) {
+    const file = event.target.files[0];
+    if (!file) return;
+    try {
+      state.zones = JSON.parse(await file.text());
+      setError("zones", null);
+    } catch (err) {
+      state.zones = null;
+      setError("zones", `Zones file ${file.name}: not JSON (${err.message})`);
+    }
+    replanAll();
   }
 
   function schedule(card, delay) {
@@ -824,6 +902,7 @@
     const start = [state.start.x, state.start.y];
     if (state.start.yaw !== null && state.start.yaw !== undefined) start.push(state.start.yaw);
     const request = { map: state.map.id, start, goal: [state.goal.x, state.goal.y], params };
+    if (state.zones) request.zones = state.zones;
     out.textContent = "simulating…";
     out.dataset.state = "running";
     $("simulate").disabled = true;
@@ -1114,6 +1193,12 @@
     for (const id of ["start-x", "start-y", "start-yaw", "goal-x", "goal-y"]) $(id).addEventListener("input", poseFromInputs);
     $("map-select").addEventListener("change", (e) => selectMap(e.target.value));
     $("heatmap").addEventListener("change", () => ($("heatmap").checked ? loadClearance() : draw()));
+    $("zones-file").addEventListener("change", loadZones);
+    $("zones-clear").addEventListener("click", () => {
+      state.zones = null;
+      $("zones-file").value = "";
+      replanAll();
+    });
     $("upload-form").addEventListener("submit", upload);
     $("add-card").addEventListener("click", () => addCard());
     $("simulate").addEventListener("click", simulateNow);
