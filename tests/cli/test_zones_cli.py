@@ -114,3 +114,17 @@ def test_bad_zone_files_exit_2_naming_the_file_and_the_rule(
     assert code == 2 and "missing.yaml" in err
     code, _, err = _run(capsys, *base, "--zone-filter-info", str(bad))
     assert code == 2 and "--zone-filter-info" in err
+
+
+def test_bottlenecks_takes_zones_too(
+    room: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # A keep-out band leaving a 0.3 m gap at the top of the room: a passage the report finds.
+    layer = tmp_path / "gap.yaml"
+    layer.write_text(
+        "keepout:\n  - name: band\n    polygon: [[1.4, 0.0], [1.6, 0.0], [1.6, 1.7], [1.4, 1.7]]\n"
+    )
+    code, plain, _ = _run(capsys, "bottlenecks", str(room), *ROBOT)
+    code2, zoned, _ = _run(capsys, "bottlenecks", str(room), *ROBOT, "--zones", str(layer))
+    assert code == code2 == 0
+    assert len(zoned["passages"]) > len(plain["passages"])

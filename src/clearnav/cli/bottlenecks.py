@@ -16,11 +16,13 @@ from clearnav.cli._common import (
     add_map_flags,
     add_memory_flags,
     add_quiet_flag,
+    add_zone_flags,
     json_safe,
     memory_policy,
     output_file,
     plan_stages,
     print_json,
+    zones_of,
 )
 from clearnav.cli._flags import add_params_file, add_schema_flags, mark_parser, resolve
 from clearnav.cli.plan import LIMIT_NAMES, load_with_progress
@@ -60,6 +62,7 @@ def register(sub: Any) -> None:
     add_map_flags(p)
     add_schema_flags(p, (ClearanceParams,), title="clearance model")
     add_schema_flags(p, (RobotParams,), title="robot", skip=LIMIT_NAMES)
+    add_zone_flags(p)
     threshold = p.add_mutually_exclusive_group()
     threshold.add_argument(
         "--width-factor", type=_number("--width-factor", positive=True), default=None,
@@ -180,7 +183,8 @@ def run(args: argparse.Namespace) -> int:
     with plan_stages(args) as stages:
         grid, _source = load_with_progress(args, stages)
         with memory_policy(args), stages.waiting("medial axis and passages"):
-            nav = navigation_map(grid, clearance, robot_radius_m=robot.robot_radius_m)
+            nav = navigation_map(grid, clearance, robot_radius_m=robot.robot_radius_m,
+                                 zones=zones_of(args))  # fmt: skip
             factor, threshold_m = _threshold_m(nav, args)
             t0 = time.perf_counter()
             found = bottlenecks(nav, max_width_m=threshold_m)

@@ -242,8 +242,10 @@ class NavigationMap:
             raise ParameterError(f"zones must be Zones or None, got {type(zones).__name__}")
         border = p.border_is_obstacle
         maps = clearance_estimate(grid.shape, maps=2, border_is_obstacle=border)
+        # Zones add the keep-out mask and the occupied mask the transforms see: 2 B/cell.
+        extra = 0 if zones is None else 2 * grid.width * grid.height
         check_memory(MemoryEstimate(f"the navigation map of a {grid.width}x{grid.height} grid",
-                                    maps.cells, maps.peak_bytes))  # fmt: skip
+                                    maps.cells, maps.peak_bytes + extra))  # fmt: skip
         first, second = _halves(progress, grid.height + grid.width + (4 if border else 0))
         keep, seen = _keepout(zones, grid)
         t0 = time.perf_counter()
