@@ -108,7 +108,8 @@ def test_open_space_beyond_the_preferred_clearance_costs_length_alone() -> None:
     shortest = dijkstra_cost(~nav.passable, (30, 30), (130, 70))
     assert r.found
     assert r.length_cells == pytest.approx(shortest, abs=1e-9)
-    assert r.cost == pytest.approx(shortest, abs=1e-9)
+    # Length alone, but for the tie-break between equally cheap paths (a millionth).
+    assert r.cost == pytest.approx(shortest, rel=1e-6)
 
 
 def test_a_preferred_clearance_not_above_the_floor_is_refused() -> None:

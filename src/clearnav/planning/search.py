@@ -968,6 +968,11 @@ def band_multiplier(
     return 1.0 + weight * base**exponent
 
 
+# The band's tie-break between equally cheap paths (see _band_array): small enough that
+# it changes no cost by more than this fraction, large enough against float rounding.
+BAND_TIE_WEIGHT = 1e-6
+
+
 def _band_array(world: World, penalty: PenaltyParams) -> tuple[NDArray[np.float64], float]:
     """Padded flat band multipliers of a world, and the smallest on a passable cell."""
     res = world.grid.resolution_m
@@ -986,6 +991,13 @@ def _band_array(world: World, penalty: PenaltyParams) -> tuple[NDArray[np.float6
     inside = interior(out, distance.shape)
     inside[...] = band_multiplier(distance, floor_cells=floor, preferred_cells=preferred,
                                   weight=penalty.weight, exponent=penalty.penalty_exponent)  # fmt: skip
+    if world.penalty_clearance is not None:
+        # Above P every cell costs its length alone, so many paths cost the same: a
+        # path penalty of weight BAND_TIE_WEIGHT picks the clearest of them, as A*'s
+        # tie-break does, for at most a millionth of the cost.
+        centre = world.penalty_clearance.distance_cells
+        with np.errstate(divide="ignore"):
+            inside += np.where(np.isfinite(centre), BAND_TIE_WEIGHT / (centre + 1.0), 0.0)
     free = interior(world.passable, distance.shape).view(np.bool_)
     smallest = float(np.min(inside, where=free, initial=math.inf))
     return out, smallest if math.isfinite(smallest) else 1.0
