@@ -116,6 +116,8 @@ def _configs(grid: np.ndarray) -> dict[str, Planner]:
         "clr_path4": ca(weight=2.0, penalty="path", connectivity=4, heuristic="manhattan"),
         "clr_path8_floor": ca(weight=8.0, penalty="path", min_clearance=1.5, heuristic="octile"),
         "clr_prio8": ca(weight=8.0, penalty="priority", connectivity=8, heuristic="octile"),
+        # The band in metres at 1 m/cell: P = 3 cells above a floor of 0.
+        "clr_band8": ca(weight=8.0, penalty="band", preferred_clearance=3.0, heuristic="octile"),
         "clr_prio8_euclid": ca(weight=2.0, penalty="priority", heuristic="euclidean"),
         "clr_prio8_budget": ca(
             weight=8.0, penalty="priority", heuristic="octile", max_expansions=60

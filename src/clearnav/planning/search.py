@@ -1497,6 +1497,8 @@ def clearance_astar(
     weight: float = PenaltyParams.weight,
     min_clearance: float | None = None,
     penalty: PenaltyMode = PenaltyParams.penalty,
+    preferred_clearance: float = PenaltyParams.preferred_clearance,
+    penalty_exponent: float = PenaltyParams.penalty_exponent,
     clearance: ClearanceMap | None = None,
     metric: Metric | None = None,
     border_is_obstacle: bool | None = None,
@@ -1526,7 +1528,7 @@ def clearance_astar(
         d_min ≥ 0 in cells on a plain grid: cells with centre clearance below it
         are impassable. A :class:`~clearnav.grid.NavigationMap` carries the robot's
         floor instead (measured to obstacle edges, so the swept disc stays clear).
-    penalty : {"path", "priority", "inflation"}
+    penalty : {"path", "priority", "inflation", "band", "centre"}
         ``"path"`` (default): the penalty is part of the path cost, each step
         costing ``step_length * (1 + λ/(d + 1))`` with d the clearance of the cell
         entered, so the result is optimal for that cost (the costmap approach of
@@ -1538,6 +1540,15 @@ def clearance_astar(
         :class:`~clearnav.planning.PenaltyParams`), λ ignored; each step costs
         ``step_length * (1 + cost_travel_multiplier * cost(d)/252)``, d in metres,
         every factor >= 1, so the search is exact for that cost as with ``"path"``.
+        ``"band"``: clearance in metres below ``preferred_clearance``
+        (:func:`band_multiplier`); ``"centre"``: width-aware centring on a
+        navigation map's medial axis (:func:`centre_multiplier`); both exact for
+        their cost (:class:`~clearnav.planning.PenaltyParams`).
+    preferred_clearance : float, default 0.6
+        ``penalty="band"``: the clearance P (metres, to obstacle edges) above which
+        a cell costs its length alone; it must exceed the floor.
+    penalty_exponent : float, default 2.0
+        ``penalty="band"`` and ``"centre"``: the shape p of the rise (1 to 16).
     clearance : ClearanceMap, optional
         A precomputed clearance map of a plain grid, of its shape; computed from
         ``metric`` (default Euclidean), ``unknown`` and ``border_is_obstacle``
@@ -1620,7 +1631,8 @@ def clearance_astar(
     >>> clearance_astar(grid, (0, 1), (6, 1), weight=8).path_cells[:, 1].tolist()
     [1, 2, 2, 2, 2, 2, 1]
     """
-    pen = PenaltyParams(weight=weight, penalty=penalty)
+    pen = PenaltyParams(weight=weight, penalty=penalty, preferred_clearance=preferred_clearance,
+                        penalty_exponent=penalty_exponent)  # fmt: skip
     world = world_of(grid, unknown=unknown, min_clearance=min_clearance, clearance=clearance,
                      metric=metric, border_is_obstacle=border_is_obstacle,
                      needs_clearance=True)  # fmt: skip
