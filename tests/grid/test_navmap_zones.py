@@ -19,6 +19,7 @@ from clearnav.grid import (
     Zones,
     keepout_mask,
     navigation_map,
+    path_enters_keepout,
 )
 from clearnav.grid.clearance import edge_clearance_map
 from clearnav.planning import astar
@@ -118,3 +119,16 @@ def test_keepout_escape_matches_a_brute_force_search(
             continue
         got = escape_cell(nav, (int(x), int(y)), bound_m)
         assert got.cell == want and nav.passable[want[1], want[0]]
+
+
+def test_a_planner_updated_with_a_new_grid_keeps_the_zones() -> None:
+    from clearnav.planning import GridPlanner
+
+    nav = NavigationMap.build(_room(), robot_radius_m=0.1, zones=DOCK)
+    planner = GridPlanner(nav, "astar")
+    occ = np.zeros((20, 30), dtype=bool)
+    occ[18, 0] = True
+    planner.update_map(OccupancyGrid(occ, resolution_m=RES))
+    result = planner.plan((5, 10), (25, 10))
+    assert result.found and not path_enters_keepout(DOCK, result.path_world_m)
+    assert not NavigationMap.build(_room()).keepout.any()  # no zones: an all-False view

@@ -174,11 +174,10 @@ class NavigationMap:
 
     def __post_init__(self) -> None:
         if self.keepout.shape != self.blocked.shape:
-            keep = np.zeros(self.blocked.shape, dtype=np.bool_)
-            keep.setflags(write=False)
-            object.__setattr__(self, "keepout", keep)
+            object.__setattr__(self, "keepout", _none_kept_out(self.blocked.shape))
         if self.zones is not None:
-            _BY_BLOCKED[id(self.blocked)] = weakref.ref(self)
+            key = id(self.blocked)
+            _BY_BLOCKED[key] = weakref.ref(self, lambda _ref: _forget(key, _ref))
 
     @classmethod
     def build(
@@ -443,6 +442,16 @@ class NavigationMap:
 _BY_BLOCKED: dict[int, weakref.ref[NavigationMap]] = {}
 
 
+def _none_kept_out(shape: tuple[int, ...]) -> NDArray[np.bool_]:
+    """A read-only all-False (H, W) mask that takes no memory (a broadcast scalar)."""
+    return np.broadcast_to(np.False_, shape)
+
+
+def _forget(key: int, ref: weakref.ref[NavigationMap]) -> None:
+    if _BY_BLOCKED.get(key) is ref:
+        del _BY_BLOCKED[key]
+
+
 def blocked_reason(blocked: NDArray[np.bool_], grid: OccupancyGrid, x: int, y: int) -> str:
     """Why cell ``(x, y)`` of ``blocked`` (a navigation map's mask, or a grid's) is blocked."""
     ref = _BY_BLOCKED.get(id(blocked))
@@ -457,9 +466,8 @@ def blocked_reason(blocked: NDArray[np.bool_], grid: OccupancyGrid, x: int, y: i
 def _keepout(zones: Zones | None, grid: OccupancyGrid) -> tuple[NDArray[np.bool_], OccupancyGrid]:
     """The read-only keep-out mask and the grid the transforms see (keep-out occupied)."""
     if zones is None:
-        keep = np.zeros(grid.shape, dtype=np.bool_)
-    else:
-        keep = np.ascontiguousarray(keepout_mask(zones, grid), dtype=np.bool_)
+        return _none_kept_out(grid.shape), grid
+    keep = np.ascontiguousarray(keepout_mask(zones, grid), dtype=np.bool_)
     keep.setflags(write=False)
     if not keep.any():
         return keep, grid

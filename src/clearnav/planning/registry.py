@@ -408,7 +408,7 @@ class GridPlanner:
             The new map. For a planner built on a navigation map, an
             :class:`~clearnav.grid.OccupancyGrid` (or a bool array, given the
             old grid's resolution and origin) is built into one with the old
-            map's policy and robot radius.
+            map's policy, robot radius and zones.
 
         Returns
         -------
@@ -443,7 +443,8 @@ class GridPlanner:
                 else replace(old.world.grid, occupied=np.asarray(grid, dtype=bool), unknown=None)
             )
             new_grid = NavigationMap.build(occ, self._nav.params,
-                                           robot_radius_m=self._nav.robot_radius_m)  # fmt: skip
+                                           robot_radius_m=self._nav.robot_radius_m,
+                                           zones=self._nav.zones)  # fmt: skip
         world = world_of(new_grid, **self._world_args)  # type: ignore[arg-type]
         new = prepare(world, **self._prepare_args)  # type: ignore[arg-type]
         changed = changed_cells(old, new)
