@@ -51,7 +51,10 @@ def run(args: argparse.Namespace) -> int:
     )
     header = f"{'planner':<30}{'length m':>10}{'min clr m':>11}{'mean clr m':>12}{'safe %':>8}"
     print(header + f"{'expansions':>12}{'search ms':>11}")
-    rows = {"A*": astar(nav, start, goal)}
+    # Any shortest path (what a plain A* returns), then clearnav's A*: the same length,
+    # the clearest of the shortest paths; then the penalty, which pays length for clearance.
+    rows = {"A* (any shortest path)": astar(nav, start, goal, tie_break="none"),
+            "A* (clearest shortest)": astar(nav, start, goal)}  # fmt: skip
     for weight in args.weights:
         rows[f"Clearance A* (λ={weight:g}, path)"] = clearance_astar(
             nav, start, goal, weight=weight
@@ -69,7 +72,8 @@ def run(args: argparse.Namespace) -> int:
         nav,
         rows,
         out / "open_world.png",
-        title="Open World: A* grazes the robot's clearance floor, Clearance A* keeps clear",
+        title="Open World: any shortest path grazes the robot's floor; the clearest one and "
+        "Clearance A* keep clear",
         start_cell=start,
         goal_cell=goal,
     )

@@ -1653,7 +1653,8 @@ def warm_up() -> float:
     -------
     float
         Wall time spent, seconds: one tiny query of every planner (both penalty
-        modes of Clearance A*, and the paper's seed planner).
+        modes of Clearance A*, and the paper's seed planner), and a replan of A*
+        with and without the clearance tie-break.
     """
     from clearnav.planning.seed import seed_clearance_astar
 
@@ -1662,8 +1663,14 @@ def warm_up() -> float:
     tiny[1, 1] = True
     for planner in (astar, dijkstra, greedy_best_first, bfs, clearance_astar):
         planner(tiny, (0, 0), (2, 2))
-    astar(tiny, (0, 0), (2, 2), jump_points="on")
-    astar(tiny, (0, 0), (2, 2), jump_points="off")
+    astar(tiny, (0, 0), (2, 2), jump_points="on", tie_break="none")
+    astar(tiny, (0, 0), (2, 2), jump_points="off", tie_break="none")
     clearance_astar(tiny, (0, 0), (2, 2), penalty="priority")
+    from clearnav.planning.registry import GridPlanner  # registry imports this module
+
+    for tie_break in TIE_BREAKS:  # a replan: each cost-to-go kernel, and the jump table
+        replanner = GridPlanner(tiny, "astar", tie_break=tie_break, jump_points="on")
+        for _ in range(2):
+            replanner.plan((0, 0), (2, 2))
     seed_clearance_astar(tiny, (0, 0), (2, 2), weight=1.0)
     return time.perf_counter() - t0
