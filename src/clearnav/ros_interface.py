@@ -209,7 +209,7 @@ class MapServerParams:
 
 @dataclass(frozen=True, kw_only=True)
 class ZoneParams:
-    """The planner's keep-out and speed zones from a file (``/keepout_zones`` adds a mask)."""
+    """Zones from a file: the planner's keep-out (``/keepout_zones`` adds a mask), the follower's caps."""
 
     zones_file: str = param(
         "", help="keep-out and speed zones in the map frame: a YAML zone layer, GeoJSON or a "
@@ -313,6 +313,7 @@ FOLLOWER = NodeInterface(
         ParamGroup(FollowerParams),
         ParamGroup(ClearanceParams),
         _ROBOT_RADIUS,
+        ParamGroup(ZoneParams),
     ),
 )
 ODOMETRY = NodeInterface(

@@ -128,3 +128,53 @@ def test_the_zone_file_and_the_keepout_topic_are_planned_around(nodes: Any) -> N
     got = msg_to_path(_wait_path(executor, paths, before))
     assert planner.zones is not None and not planner.zones.masks and len(got) > 10
     assert Path(zone_file).exists()
+
+
+def test_the_follower_keeps_the_speed_zones_cap(
+    private_netns: dict[str, str], tmp_path: Path
+) -> None:
+    from geometry_msgs.msg import Twist
+    from nav_msgs.msg import Odometry as OdometryMsg
+
+    from clearnav.messages import odometry_msg, path_to_msg
+    from clearnav.ros.follower import Follower
+
+    layer = tmp_path / "slow.yaml"
+    layer.write_text("speed:\n  - name: slow\n    polygon: [[0, 0], [2, 0], [2, 2], [0, 2]]\n"
+                     "    max_speed_m_s: 0.1\n")  # fmt: skip
+    context = Context()
+    rclpy.init(context=context)
+    executor = SingleThreadedExecutor(context=context)
+    made: list[Any] = []
+    try:
+        probe = rclpy.create_node("zones_follower_probe", context=context)
+        follower = Follower(context=context, parameter_overrides=[
+            Parameter("controller", value="pure-pursuit"),
+            Parameter("zones_file", value=str(layer))])  # fmt: skip
+        made += [probe, follower]
+        for node in made:
+            executor.add_node(node)
+        cmds: list[Any] = []
+        probe.create_subscription(Twist, "/cmd_vel", cmds.append, 100)
+        path_pub = probe.create_publisher(PathMsg, "/vis_path", topic_qos("/vis_path"))
+        odom_pub = probe.create_publisher(OdometryMsg, "/odom", 10)
+        assert spin_until(None, lambda: path_pub.get_subscription_count() > 0
+                          and odom_pub.get_subscription_count() > 0, WAIT_S,
+                          executor=executor)  # fmt: skip
+        path = np.column_stack((np.linspace(0.5, 5.5, 51), np.full(51, 1.0)))
+        path_pub.publish(path_to_msg(TYPES, path, frame_id="map"))
+
+        def moving_at(x: float) -> bool:
+            odom_pub.publish(odometry_msg(TYPES, x, 1.0, 0.0, 0.0, 0.0))
+            return bool(cmds) and cmds[-1].linear.x > 0.0
+
+        assert spin_until(None, lambda: moving_at(0.5), WAIT_S, executor=executor)
+        inside = cmds[-1].linear.x
+        assert 0.0 < inside <= 0.1 + 1e-9  # pure pursuit's 0.5 m/s, capped
+        assert spin_until(None, lambda: moving_at(3.0) and cmds[-1].linear.x > 0.2, WAIT_S,
+                          executor=executor)  # fmt: skip
+    finally:
+        executor.shutdown()
+        for node in reversed(made):
+            node.destroy_node()
+        rclpy.try_shutdown(context=context)

@@ -175,6 +175,10 @@ clearnav_follower:
     d_min: .nan
     # robot radius; planners keep the whole disc clear of obstacles (measured to obstacle edges) unless --d-min is given [m] (in [0, 1000]); default: 0.2
     robot_radius: 0.2
+    # keep-out and speed zones in the map frame: a YAML zone layer, GeoJSON or a Nav2 costmap-filter mask YAML (clearnav.maps.load_zones); empty for none; default: '' (none: required)
+    zones_file: ''
+    # the CostmapFilterInfo of a mask zones_file (a costmap_filter_info_server parameter file); empty: a keep-out mask; default: '' (none: required)
+    zones_filter_info: ''
 
 clearnav_odometry:
   ros__parameters:

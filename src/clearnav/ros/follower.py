@@ -11,6 +11,12 @@ A new path resets the controller's progress.
 ``regulated`` checks its arc against the map: the follower builds the same
 navigation map as the planner from /map, ``robot_radius`` and the clearance
 parameters, and waits (stopped) for /map when it has none.
+Speed zones from the ``zones_file`` parameter (:func:`~clearnav.maps.load_zones`,
+``zones_filter_info`` for a Nav2 speed mask) cap every command at the robot's
+position (:class:`~clearnav.control.speed_zones.ZoneSpeedLimit`, the limiter the
+simulator applies too): linear speed and yaw rate are scaled together, so the arc
+is kept. A percent cap is a share of the base's default top speed, 1 m/s. A file
+that cannot be read stops the follower with the reason in the log.
 Poses on /odom are taken as map poses (map→odom is the identity in clearnav's
 simulator).
 """
@@ -30,16 +36,18 @@ from rclpy.node import Node
 
 from clearnav.control.base import Controller
 from clearnav.control.registry import CONTROLLER_FLAGS, ControllerChoice, make_controller
+from clearnav.control.speed_zones import ZoneSpeedLimit
 from clearnav.errors import ClearnavError
 from clearnav.grid.navmap import ClearanceParams, NavigationMap, navigation_map
 from clearnav.grid.occupancy import OccupancyGrid
+from clearnav.maps.zones import load_zones
 from clearnav.messages import msg_to_grid, msg_to_path, msg_to_twist, pose_to_xy_yaw, twist_msg
-from clearnav.robot.params import RobotParams
+from clearnav.robot.params import DiffDriveLimits, RobotParams
 from clearnav.robot.state import RobotState
 from clearnav.ros._node import message_types, run_node
 from clearnav.ros.params import NodeParameters
 from clearnav.ros.qos import topic_qos
-from clearnav.ros_interface import FOLLOWER, FollowerParams
+from clearnav.ros_interface import FOLLOWER, FollowerParams, ZoneParams
 
 __all__ = ["Follower", "main"]
 
@@ -52,6 +60,7 @@ class Follower(Node):
         self._types = message_types()
         self._params = NodeParameters(self, FOLLOWER, on_change=self._params_changed)
         self._controller: Controller | None = None
+        self._limit: ZoneSpeedLimit | None = None  # read from zones_file on first use
         self._grid: OccupancyGrid | None = None
         self._path: NDArray[np.float64] | None = None
         self._state: RobotState | None = None
@@ -97,6 +106,7 @@ class Follower(Node):
 
     def _params_changed(self, names: set[str]) -> None:
         self._controller = None
+        self._limit = None
         if "rate_hz" in names:
             self._timer.cancel()
             self._timer = self.create_timer(1.0 / self._params.get(FollowerParams).rate_hz,
@@ -121,6 +131,16 @@ class Follower(Node):
             self._controller = make_controller(choice.controller, world=world, **own)
         return self._controller
 
+    def speed_limit(self) -> ZoneSpeedLimit:
+        """The speed zones of ``zones_file`` (read once; ClearnavError if it cannot be)."""
+        if self._limit is None:
+            p = self._params.get(ZoneParams)
+            zones = None
+            if p.zones_file:
+                zones = load_zones(p.zones_file, filter_info=p.zones_filter_info or None)
+            self._limit = ZoneSpeedLimit(zones, DiffDriveLimits().max_speed_mps)
+        return self._limit
+
     def _step(self) -> None:
         if self._path is None or len(self._path) == 0:
             self._stop("empty path" if self._path is not None else "no path yet")
@@ -143,8 +163,13 @@ class Follower(Node):
                 f"goal reached at ({self._state.x_m:.3f}, {self._state.y_m:.3f}) m"
             )
             return
+        try:
+            command = self.speed_limit().limit(out.command, self._state.x_m, self._state.y_m)
+        except ClearnavError as exc:
+            self._stop(f"zones_file: {exc}")
+            return
         self._stopped_for = None
-        self._cmd_pub.publish(twist_msg(self._types, out.command.v_mps, out.command.omega_radps))
+        self._cmd_pub.publish(twist_msg(self._types, command.v_mps, command.omega_radps))
 
     def _stop(self, reason: str) -> None:
         """One zero Twist when the follower stops (not on every step while stopped)."""

@@ -23,10 +23,10 @@ from numpy.typing import ArrayLike, NDArray
 
 from clearnav.control._path import as_path, at_goal
 from clearnav.control.base import Controller
+from clearnav.control.speed_zones import ZoneSpeedLimit, cap_command
 from clearnav.errors import CellBlockedError, OutOfBoundsError, ParameterError
 from clearnav.grid.navmap import NavigationMap, navigation_map
 from clearnav.grid.occupancy import OccupancyGrid
-from clearnav.grid.zones import speed_cap_at
 from clearnav.params import check, param
 from clearnav.robot.footprint import ExactFootprint, Footprint, FootprintModel, SampledFootprint
 from clearnav.robot.params import DiffDriveLimits, RobotParams
@@ -298,23 +298,9 @@ def _stopped_by(
     return None
 
 
-class _SpeedCaps:
-    """The speed zones' cap (m/s) at a position, for a robot of the given top speed."""
-
-    def __init__(self, nav: NavigationMap, limits: DiffDriveLimits) -> None:
-        zones = nav.zones
-        self.zones = zones if zones is not None and (zones.speed or zones.masks) else None
-        self.top = limits.max_speed_mps
-
-    def at(self, x_m: float, y_m: float) -> float:
-        if self.zones is None:
-            return math.inf
-        return speed_cap_at(self.zones, x_m, y_m, max_speed_m_s=self.top)
-
-
 def _capped_step(
     state: RobotState, command: VelocityCommand, dt: float, limits: DiffDriveLimits,
-    caps: _SpeedCaps,
+    caps: ZoneSpeedLimit,
 ) -> tuple[RobotState, float]:  # fmt: skip
     """One kinematic step whose speed keeps the cap of the pose it starts and ends at.
 
@@ -325,19 +311,17 @@ def _capped_step(
     the step ends in a zone with a lower cap, it is taken again under that cap, until
     the cap at the end pose is kept (the caps only fall, so this ends).
     """
-    cap = caps.at(state.x_m, state.y_m)
+    cap = caps.cap_at(state.x_m, state.y_m)
     while True:
         if math.isinf(cap):
             new = step(state, command, dt, limits)
         else:
-            top = max(abs(command.v_mps), 1e-300)
-            scale = min(1.0, cap / top)
-            capped = VelocityCommand(command.v_mps * scale, command.omega_radps * scale)
+            capped = cap_command(command, cap)
             low = dataclasses.replace(limits, max_speed_mps=min(limits.max_speed_mps, cap),
                                       max_reverse_speed_mps=min(limits.max_reverse_speed_mps,
                                                                 cap))  # fmt: skip
             new = step(state, capped, dt, low)
-        end_cap = caps.at(new.x_m, new.y_m)
+        end_cap = caps.cap_at(new.x_m, new.y_m)
         if abs(new.v_mps) <= end_cap or end_cap >= cap:
             return new, end_cap
         cap = end_cap
@@ -345,7 +329,7 @@ def _capped_step(
 
 def _advance(
     state: RobotState, command: VelocityCommand, dt: float, limits: DiffDriveLimits,
-    footprint: Footprint, caps: _SpeedCaps,
+    footprint: Footprint, caps: ZoneSpeedLimit,
 ) -> tuple[RobotState, bool, float]:  # fmt: skip
     """One kinematic step with the paper's contact rule: on contact only the turn applies.
 
@@ -356,7 +340,7 @@ def _advance(
     if hit:
         new = RobotState(x_m=state.x_m, y_m=state.y_m, yaw_rad=new.yaw_rad, v_mps=0.0,
                          omega_radps=new.omega_radps)  # fmt: skip
-        cap = caps.at(new.x_m, new.y_m)
+        cap = caps.cap_at(new.x_m, new.y_m)
     return new, hit, cap
 
 
@@ -425,8 +409,8 @@ def simulate(
         math.floor(p.max_contact_time_s / dt + 1e-9),
     )
     rec = _Recorder.starting(start, exact.clearance_m(start.x_m, start.y_m))
-    caps = _SpeedCaps(nav, r.limits)
-    rec.caps.append(caps.at(start.x_m, start.y_m))
+    caps = ZoneSpeedLimit(nav.zones, r.limits.max_speed_mps)
+    rec.caps.append(caps.cap_at(start.x_m, start.y_m))
     contact_run = 0
     state = start
     controller.reset()
