@@ -175,9 +175,6 @@ class NavigationMap:
     def __post_init__(self) -> None:
         if self.keepout.shape != self.blocked.shape:
             object.__setattr__(self, "keepout", _none_kept_out(self.blocked.shape))
-        if self.zones is not None:
-            key = id(self.blocked)
-            _BY_BLOCKED[key] = weakref.ref(self, lambda _ref: _forget(key, _ref))
 
     @classmethod
     def build(
@@ -437,30 +434,9 @@ class NavigationMap:
         )
 
 
-# Maps with zones by the id of their blocked mask, so that the endpoint check, which
-# sees only the mask, can name the keep-out zone an endpoint lies in.
-_BY_BLOCKED: dict[int, weakref.ref[NavigationMap]] = {}
-
-
 def _none_kept_out(shape: tuple[int, ...]) -> NDArray[np.bool_]:
     """A read-only all-False (H, W) mask that takes no memory (a broadcast scalar)."""
     return np.broadcast_to(np.False_, shape)
-
-
-def _forget(key: int, ref: weakref.ref[NavigationMap]) -> None:
-    if _BY_BLOCKED.get(key) is ref:
-        del _BY_BLOCKED[key]
-
-
-def blocked_reason(blocked: NDArray[np.bool_], grid: OccupancyGrid, x: int, y: int) -> str:
-    """Why cell ``(x, y)`` of ``blocked`` (a navigation map's mask, or a grid's) is blocked."""
-    ref = _BY_BLOCKED.get(id(blocked))
-    nav = ref() if ref is not None else None
-    if nav is not None and nav.blocked is blocked:
-        return nav.describe_blocked(x, y)
-    if grid.occupied[y, x]:
-        return "an occupied cell"
-    return "an unknown cell (unknown='obstacle')"
 
 
 def _keepout(zones: Zones | None, grid: OccupancyGrid) -> tuple[NDArray[np.bool_], OccupancyGrid]:

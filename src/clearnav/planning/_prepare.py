@@ -24,7 +24,7 @@ from clearnav.errors import (
     OutOfBoundsError,
     ParameterError,
 )
-from clearnav.grid.navmap import blocked_reason
+from clearnav.grid.navmap import NavigationMap
 from clearnav.grid.occupancy import OccupancyGrid, UnknownPolicy
 from clearnav.planning import _kernels
 from clearnav.planning.heuristics import CONNECTIVITIES, Connectivity
@@ -98,12 +98,14 @@ def check_endpoint(
     clearance: NDArray[np.float64] | None = None,
     min_clearance: float = 0.0,
     floor_label: str = "clearance, less than d_min",
+    nav: NavigationMap | None = None,
 ) -> None:
     """Raise the typed error a bad start or goal deserves.
 
     ``floor_label`` says which distance ``clearance`` is and what the floor
     stands for ("clearance to the nearest obstacle edge, less than the robot
-    radius 0.2 m").
+    radius 0.2 m"); ``nav``, the navigation map planned on, names the keep-out
+    zone a blocked endpoint lies in.
     """
     x, y = cell
     if not grid.contains_cell(x, y):
@@ -112,7 +114,13 @@ def check_endpoint(
             f"(valid x 0..{grid.width - 1}, y 0..{grid.height - 1})"
         )
     if blocked[y, x]:
-        raise CellBlockedError(f"{name} cell ({x}, {y}) is {blocked_reason(blocked, grid, x, y)}")
+        if nav is not None:
+            why = nav.describe_blocked(x, y)
+        elif grid.occupied[y, x]:
+            why = "an occupied cell"
+        else:
+            why = "an unknown cell (unknown='obstacle')"
+        raise CellBlockedError(f"{name} cell ({x}, {y}) is {why}")
     if clearance is not None and min_clearance > 0.0 and clearance[y, x] < min_clearance:
         head, _, tail = floor_label.partition(", ")
         raise InsufficientClearanceError(

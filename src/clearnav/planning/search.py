@@ -514,7 +514,7 @@ class _Prepared:
             # A passable cell inside the map is a good endpoint; any other gets its error.
             if not (0 <= cell[0] < width and 0 <= cell[1] < height and self.passable[cell_flat]):
                 check_endpoint(name, cell, w.grid, w.blocked, w.floor_distance,
-                               w.min_clearance, w.floor_label)  # fmt: skip
+                               w.min_clearance, w.floor_label, w.navigation_map)  # fmt: skip
         started = time.perf_counter()
         ws = workspace if workspace is not None else _Workspace(self.passable.shape[0])
         # [0]: expansions so far, written by the kernel; [1]: 1 asks it to stop.
