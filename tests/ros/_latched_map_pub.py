@@ -32,6 +32,12 @@ def main() -> int:
         rclpy.spin(node)
     except (ExternalShutdownException, KeyboardInterrupt):
         pass
+    except Exception:
+        # SIGTERM's handler can shut the context down while spin_once is building its
+        # wait set, which then raises RCLError rather than ExternalShutdownException:
+        # after a shutdown that is the same clean end.
+        if rclpy.ok():
+            raise
     finally:
         node.destroy_node()
         rclpy.try_shutdown()
