@@ -79,7 +79,9 @@ def test_a_plan_past_the_time_limit_is_a_503_and_its_search_is_stopped(
 ) -> None:
     from fastapi.testclient import TestClient
 
-    # Dijkstra corner to corner on an open 2000 x 2000 map: 4 M expansions, seconds.
+    # Dijkstra corner to corner on an open 2000 x 2000 map: 4 M expansions, seconds. Any
+    # shortest path: the clearance tie-break adds set-up (its weights) that a cancel,
+    # which stops the search, cannot cut short, and that under load passed the 1 s below.
     np.save(tmp_path / "big.npy", np.zeros((2000, 2000), dtype=bool))
     real = web_app.plan_json
     finished = threading.Event()
@@ -96,7 +98,7 @@ def test_a_plan_past_the_time_limit_is_a_503_and_its_search_is_stopped(
     monkeypatch.setattr(web_app, "plan_json", timed)
     client = TestClient(create_app(tmp_path, limits=Limits(plan_time_s=0.2)))
     body = {"map": "dir:big", "start": [0, 0], "goal": [1999, 1999], "cells": True,
-            "params": {"planner": "dijkstra", "jump_points": "off"}}  # fmt: skip
+            "params": {"planner": "dijkstra", "jump_points": "off", "tie_break": "none"}}  # fmt: skip
     r = client.post("/api/plan", json=body)
     answered = time.monotonic()
     assert r.status_code == 503 and "limit of 0.2 s" in r.json()["error"]
