@@ -106,3 +106,21 @@ def test_list_values_sweep_every_combination(tmp_path: Path) -> None:
         spec_of({**BASE, "configurations": [{"id": "clr", "lambda": [2, -1]}]}, base=tmp_path)
     with pytest.raises(ParameterError, match=r"lambda lists no value to sweep"):
         spec_of({**BASE, "configurations": [{"id": "clr", "lambda": []}]}, base=tmp_path)
+
+
+def test_a_configuration_with_escape_moves_a_start_inside_the_floor(tmp_path: Path) -> None:
+    from clearnav.batch.worker import _rows
+
+    # 0.2 m from the left room's wall of scenario:corridor, whose floor is 0.3 m.
+    (tmp_path / "q.csv").write_text("map,start_x,start_y,goal_x,goal_y,query_id\n"
+                                    "corridor,4,104,260,16,near\n")  # fmt: skip
+    spec = spec_of({"maps": ["scenario:corridor"], "queries": {"file": "q.csv"},
+                    "configurations": [{"id": "plain", "planner": "astar"},
+                                       {"id": "escape", "planner": "astar",
+                                        "escape_start": True}]}, base=tmp_path)  # fmt: skip
+    rows = {t.config.id: _rows(t)[0] for t in spec.tasks()}
+    assert rows["plain"]["status"] == "invalid_query"
+    assert "less than the robot radius" in rows["plain"]["reason"]
+    moved = rows["escape"]
+    assert moved["status"] == "found" and (moved["start_x"], moved["start_y"]) == (4, 104)
+    assert moved["reason"].startswith("start moved") and "to (8, 104)" in moved["reason"]

@@ -45,6 +45,7 @@ from clearnav.grid.navmap import ClearanceParams
 from clearnav.maps.movingai import find_map_for_scen, read_scen
 from clearnav.maps.scenarios import scenario_names
 from clearnav.params import from_mapping, specs
+from clearnav.planning.escape import EscapeParams
 from clearnav.planning.metrics import MetricsParams
 from clearnav.planning.params import PenaltyParams, SearchParams
 from clearnav.robot.params import RobotParams
@@ -68,6 +69,7 @@ CONFIG_GROUPS: tuple[type, ...] = (
     ClearanceParams,
     RobotParams,
     MetricsParams,
+    EscapeParams,
 )
 MAP_SUFFIXES = (".map", ".yaml", ".yml", ".png", ".pgm", ".npy")
 DEFAULT_CHUNK = 256
@@ -83,15 +85,16 @@ class Configuration:
 
     def groups(
         self,
-    ) -> tuple[SearchParams, PenaltyParams, ClearanceParams, RobotParams, MetricsParams]:
+    ) -> tuple[SearchParams, PenaltyParams, ClearanceParams, RobotParams, MetricsParams,
+               EscapeParams]:  # fmt: skip
         """The parameter objects (validated: a bad value raises ParameterError)."""
         out: list[Any] = []
         for cls in CONFIG_GROUPS:
             names = {s.public for s in specs(cls)}
             values = {k: v for k, v in self.params.items() if k in names}
             out.append(from_mapping(cls, values, source=f"configuration {self.id!r}"))
-        search, penalty, clearance, robot, metrics = out
-        return search, penalty, clearance, robot, metrics
+        search, penalty, clearance, robot, metrics, escape = out
+        return search, penalty, clearance, robot, metrics, escape
 
 
 @dataclass(frozen=True)

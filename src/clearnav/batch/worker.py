@@ -59,11 +59,12 @@ class _Loaded:
     """A map's navigation map and planner for one configuration, or why there is none."""
 
     def __init__(self, nav: Any = None, planner: Any = None, error: str = "",
-                 safe_margin_m: float = 0.0) -> None:  # fmt: skip
+                 safe_margin_m: float = 0.0, escape: Any = None) -> None:  # fmt: skip
         self.nav = nav
         self.planner = planner
         self.error = error
         self.safe_margin_m = safe_margin_m
+        self.escape = escape  # EscapeParams, or None: no endpoint is moved
 
 
 _grids: OrderedDict[str, Any] = OrderedDict()  # source -> OccupancyGrid
@@ -106,12 +107,12 @@ def _load(m: MapRef, config: Configuration) -> _Loaded:
         if hit is not None:
             _cache.move_to_end(key)
             return hit
-    search, penalty, clearance, robot, metrics = config.groups()
+    search, penalty, clearance, robot, metrics, escape = config.groups()
     try:
         nav = navigation_map(_grid(m.source), clearance, robot_radius_m=robot.robot_radius_m)
         # Every query is a search: a repeated goal must not be answered from a field.
         loaded = _Loaded(nav, GridPlanner.from_params(nav, search, penalty, cache_goal=False),
-                         safe_margin_m=metrics.safe_margin_m)  # fmt: skip
+                         safe_margin_m=metrics.safe_margin_m, escape=escape)  # fmt: skip
     except (ClearnavError, OSError, ValueError) as exc:
         loaded = _Loaded(error=f"{type(exc).__name__}: {exc}")
     with _lock:
@@ -176,7 +177,9 @@ def _rows(task: Task) -> list[dict[str, Any]]:
             out.append(row)
             continue
         try:
-            r = loaded.planner.plan(q.start, q.goal)
+            start, goal, moved = _escaped(loaded, q)
+            r = loaded.planner.plan(start, goal)
+            row["reason"] = moved
         except RequestError as exc:  # outside the map, blocked, below the floor
             row["status"], row["reason"] = "invalid_query", str(exc)
             out.append(row)
@@ -195,6 +198,28 @@ def _rows(task: Task) -> list[dict[str, Any]]:
                 row["path_y"] = r.path_cells[:, 1].astype("int32").tolist()
         out.append(row)
     return out
+
+
+def _escaped(loaded: _Loaded, q: Query) -> tuple[tuple[int, int], tuple[int, int], str]:
+    """The query's endpoints after the configuration's escape, and what moved (the row's reason).
+
+    The row keeps the cells asked for; a moved endpoint is said in ``reason``
+    ("start moved 0.14 m to (12, 40): ..."). Raises as :func:`escape_cell` does.
+    """
+    from clearnav.planning.escape import escape_cell
+
+    e = loaded.escape
+    cells = {"start": q.start, "goal": q.goal}
+    notes = []
+    if e is not None:
+        for name, wanted in (("start", e.escape_start), ("goal", e.escape_goal)):
+            if not wanted:
+                continue
+            got = escape_cell(loaded.nav, cells[name], e.escape_distance_m, name=name)
+            if got.moved:
+                cells[name] = got.cell
+                notes.append(f"{name} moved {got.moved_m:.3g} m to {got.cell}: {got.reason}")
+    return cells["start"], cells["goal"], "; ".join(notes)
 
 
 def warm_worker() -> float:
