@@ -55,11 +55,11 @@ def test_paired_bootstrap_covers_a_known_shift_and_not_zero() -> None:
 
 def test_the_sweep_has_every_knob_and_marks_nav2_defaults() -> None:
     variants = default_variants()
-    assert variants[0].family == "astar" and len(variants) == 1 + 10 + 10 + 80 + 72 + 12
+    assert variants[0].family == "astar" and len(variants) == 1 + 10 + 10 + 80 + 126 + 12
     bands = [v.penalty for v in variants if v.family == "band"]
     assert {(b.preferred_clearance, b.weight, b.penalty_exponent) for b in bands if b} == {
         (pref, lam, p) for pref in (0.4, 0.6, 0.8, 1.2, 2.0, 3.0)
-        for lam in (2.0, 8.0, 32.0, 128.0)
+        for lam in (2.0, 4.0, 8.0, 16.0, 32.0, 64.0, 128.0)
         for p in (1.0, 2.0, 4.0)
     }  # fmt: skip
     shipped = {v.shipped for v in variants if v.shipped}

@@ -88,7 +88,7 @@ SHIPPED = {
 # robot to the 2-3 m the widest inflation radii reach), its weight λ at the floor and
 # the shape p.
 BAND_PREFERRED_M = (0.4, 0.6, 0.8, 1.2, 2.0, 3.0)
-BAND_LAMBDAS = (2.0, 8.0, 32.0, 128.0)
+BAND_LAMBDAS = (2.0, 4.0, 8.0, 16.0, 32.0, 64.0, 128.0)
 BAND_EXPONENTS = (1.0, 2.0, 4.0)
 # Width-aware centring: its weight λ at the robot's floor and the shape p.
 CENTRE_LAMBDAS = (1.0, 4.0, 16.0, 64.0)
@@ -127,7 +127,7 @@ class Variant:
 
 
 def default_variants() -> tuple[Variant, ...]:
-    """A*, both λ sweeps and the grids of inflation (5×4×4), band (6×4×3), centring (4×3).
+    """A*, both λ sweeps and the grids of inflation (5×4×4), band (6×7×3), centring (4×3).
 
     Nav2's defaults are marked. A band whose preferred clearance does not exceed
     a map's floor is left out on that map (:func:`run_pareto`).
@@ -135,8 +135,8 @@ def default_variants() -> tuple[Variant, ...]:
     Returns
     -------
     tuple of Variant
-        185 variants: A*, 10 path-penalty λ, 10 priority λ, 80 inflation settings,
-        72 bands, 12 centrings.
+        239 variants: A*, 10 path-penalty λ, 10 priority λ, 80 inflation settings,
+        126 bands, 12 centrings.
     """
     out = [Variant("astar", "", SearchParams(planner="astar"), None)]
     clr = SearchParams(planner="clearance-astar")
@@ -386,7 +386,7 @@ def run_pareto(
         The map.
     config : ParetoConfig, optional
         The sweep; default :class:`ParetoConfig` (40 pairs 3 m apart, robot 0.2 m,
-        101 variants × 3 smoothings, budgets +2/+5/+10 %, 5 closed-loop pairs).
+        239 variants × 3 smoothings, budgets +2/+5/+10 %, 5 closed-loop pairs).
     progress : callable, optional
         ``progress(done, total)`` after each pair's planning, again after its
         smoothing, then once per closed-loop pair.
