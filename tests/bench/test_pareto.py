@@ -55,7 +55,7 @@ def test_paired_bootstrap_covers_a_known_shift_and_not_zero() -> None:
 
 def test_the_sweep_has_every_knob_and_marks_nav2_defaults() -> None:
     variants = default_variants()
-    assert variants[0].family == "astar" and len(variants) == 1 + 10 + 10 + 80 + 126 + 12
+    assert variants[0].family == "astar" and len(variants) == 1 + 10 + 10 + 80 + 126 + 12 + 12
     bands = [v.penalty for v in variants if v.family == "band"]
     assert {(b.preferred_clearance, b.weight, b.penalty_exponent) for b in bands if b} == {
         (pref, lam, p) for pref in (0.4, 0.6, 0.8, 1.2, 2.0, 3.0)

@@ -66,3 +66,13 @@ def test_bad_band_flags_are_refused_naming_the_rule(
 ) -> None:
     assert main([*CORRIDOR, *argv]) == 2
     assert fragment in capsys.readouterr().err
+
+
+def test_dolgovs_voronoi_field_reports_its_knobs_and_refuses_stray_ones(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    d = _json(capsys, *CORRIDOR, "--penalty", "voronoi", "--voronoi-alpha", "0.3")
+    assert d["penalty"] == "voronoi" and d["voronoi_alpha_m"] == 0.3
+    assert d["voronoi_max_m"] == 0.6 and d["status"] == "found"
+    assert main([*CORRIDOR, "--penalty", "band", "--voronoi-alpha", "0.3"]) == 2
+    assert "--voronoi-alpha applies" in capsys.readouterr().err

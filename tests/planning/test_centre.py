@@ -84,3 +84,36 @@ def test_an_l_shaped_corridor_is_centred_round_its_bend() -> None:
 def test_a_plain_grid_has_no_medial_axis_to_centre_on() -> None:
     with pytest.raises(ParameterError, match="needs a NavigationMap"):
         GridPlanner(corridor(20), "clearance-astar", penalty="centre")
+
+
+@settings(max_examples=200, deadline=None)
+@given(d=st.floats(0.0, 5.0, allow_subnormal=False), e=st.floats(0.0, 5.0, allow_subnormal=False),
+       alpha=st.floats(0.05, 3.0), d_max=st.floats(0.1, 4.0))  # fmt: skip
+def test_dolgovs_field_is_as_written(d: float, e: float, alpha: float, d_max: float) -> None:
+    from clearnav.planning.search import voronoi_field
+
+    rho = float(voronoi_field(np.array([d]), np.array([e]), alpha_m=alpha, max_m=d_max)[0])
+    if d >= d_max or d + e == 0.0:
+        assert rho == 0.0
+    else:
+        want = alpha / (alpha + d) * e / (d + e) * ((d - d_max) / d_max) ** 2
+        assert rho == pytest.approx(want, rel=1e-12, abs=1e-15)
+    assert 0.0 <= rho <= 1.0
+
+
+def test_dolgovs_field_plans_on_a_navigation_map_and_not_on_a_plain_grid() -> None:
+    nav = _nav(corridor(24, length_cells=200))
+    rows = np.flatnonzero(nav.passable[:, 10])
+    field = GridPlanner(nav, "clearance-astar", penalty="voronoi", weight=16.0,
+                        preferred_clearance=1.0, voronoi_alpha=0.5)  # fmt: skip
+    r = field.plan((10, int(rows[0])), (189, int(rows[0])))
+    plain = GridPlanner(nav, "astar", tie_break="none").plan((10, int(rows[0])),
+                                                             (189, int(rows[0])))  # fmt: skip
+    assert r.found and r.optimal
+    d = nav.body_clearance.distance_cells
+    assert (
+        d[r.path_cells[:, 1], r.path_cells[:, 0]].mean()
+        > d[plain.path_cells[:, 1], plain.path_cells[:, 0]].mean()
+    )
+    with pytest.raises(ParameterError, match="needs a NavigationMap"):
+        GridPlanner(corridor(20), "clearance-astar", penalty="voronoi")

@@ -61,7 +61,7 @@ __all__ = ["FAMILIES", "BudgetVerdict", "ClosedLoopRow", "Family", "ParetoConfig
            "ParetoRecord", "ParetoReport", "Variant", "VariantSummary", "default_variants",
            "paired_bootstrap", "pareto_front", "run_pareto"]  # fmt: skip
 
-Family = Literal["astar", "path", "priority", "inflation", "band", "centre"]
+Family = Literal["astar", "path", "priority", "inflation", "band", "centre", "voronoi"]
 FAMILIES: dict[Family, str] = {
     "astar": "A*",
     "path": "path penalty",
@@ -69,6 +69,7 @@ FAMILIES: dict[Family, str] = {
     "inflation": "inflation cost (Nav2/Smac 2D)",
     "band": "preferred-clearance band",
     "centre": "width-aware centring",
+    "voronoi": "Voronoi field (Dolgov 2010)",
 }
 
 # The sweeps, wide enough that neither family's front is cut short by its last knob
@@ -93,6 +94,10 @@ BAND_EXPONENTS = (1.0, 2.0, 4.0)
 # Width-aware centring: its weight λ at the robot's floor and the shape p.
 CENTRE_LAMBDAS = (1.0, 4.0, 16.0, 64.0)
 CENTRE_EXPONENTS = (1.0, 2.0, 4.0)
+# Dolgov et al.'s Voronoi field as written: α, d_max and λ.
+VORONOI_ALPHAS_M = (0.2, 1.0)
+VORONOI_MAX_M = (0.8, 2.0)
+VORONOI_LAMBDAS = (4.0, 16.0, 64.0)
 BUDGETS_PCT = (2.0, 5.0, 10.0)
 # Clearance differences below this are called a tie whatever the bootstrap says.
 _PRACTICAL_M = 0.001
@@ -104,7 +109,7 @@ class Variant:
 
     Attributes
     ----------
-    family : {"astar", "path", "priority", "inflation", "band", "centre"}
+    family : {"astar", "path", "priority", "inflation", "band", "centre", "voronoi"}
         The cost model.
     label : str
         Its knobs in words, ``"λ=8"``, ``"r=0.7 k=3 c=2"`` ("" for A*).
@@ -127,7 +132,7 @@ class Variant:
 
 
 def default_variants() -> tuple[Variant, ...]:
-    """A*, both λ sweeps and the grids of inflation (5×4×4), band (6×7×3), centring (4×3).
+    """A*, both λ sweeps and the grids of inflation (5×4×4), band (6×7×3), centring (4×3), Voronoi (2×2×3).
 
     Nav2's defaults are marked. A band whose preferred clearance does not exceed
     a map's floor is left out on that map (:func:`run_pareto`).
@@ -135,8 +140,8 @@ def default_variants() -> tuple[Variant, ...]:
     Returns
     -------
     tuple of Variant
-        239 variants: A*, 10 path-penalty λ, 10 priority λ, 80 inflation settings,
-        126 bands, 12 centrings.
+        251 variants: A*, 10 path-penalty λ, 10 priority λ, 80 inflation settings,
+        126 bands, 12 centrings, 12 Voronoi fields.
     """
     out = [Variant("astar", "", SearchParams(planner="astar"), None)]
     clr = SearchParams(planner="clearance-astar")
@@ -160,6 +165,12 @@ def default_variants() -> tuple[Variant, ...]:
         for p in CENTRE_EXPONENTS:
             pen = PenaltyParams(penalty="centre", weight=lam, penalty_exponent=p)
             out.append(Variant("centre", f"λ={lam:g} p={p:g}", clr, pen))
+    for alpha in VORONOI_ALPHAS_M:
+        for d_max in VORONOI_MAX_M:
+            for lam in VORONOI_LAMBDAS:
+                pen = PenaltyParams(penalty="voronoi", weight=lam, voronoi_alpha=alpha,
+                                    preferred_clearance=d_max)  # fmt: skip
+                out.append(Variant("voronoi", f"α={alpha:g} dmax={d_max:g} λ={lam:g}", clr, pen))
     return tuple(out)
 
 
@@ -386,7 +397,7 @@ def run_pareto(
         The map.
     config : ParetoConfig, optional
         The sweep; default :class:`ParetoConfig` (40 pairs 3 m apart, robot 0.2 m,
-        239 variants × 3 smoothings, budgets +2/+5/+10 %, 5 closed-loop pairs).
+        251 variants × 3 smoothings, budgets +2/+5/+10 %, 5 closed-loop pairs).
     progress : callable, optional
         ``progress(done, total)`` after each pair's planning, again after its
         smoothing, then once per closed-loop pair.

@@ -182,6 +182,11 @@ class PlanOutcome:
             return f" λ={p.weight:g} band below {p.preferred_clearance:g} m"
         if p is not None and p.penalty == "centre":
             return f" λ={p.weight:g} centred"
+        if p is not None and p.penalty == "voronoi":
+            return (
+                f" λ={p.weight:g} Voronoi field (α {p.voronoi_alpha:g} m, d_max "
+                f"{p.preferred_clearance:g} m)"
+            )
         return "" if self.weight is None else f" λ={self.weight:g}"
 
     @property
@@ -211,6 +216,7 @@ _SEED_FIXED = {"penalty": "priority", "clearance": "manhattan", "unknown": "free
 # The flags only --penalty inflation reads; only band; band and centre.
 _INFLATION = ("inflation_radius", "cost_scaling_factor", "cost_travel_multiplier")
 _BAND = ("preferred_clearance",)
+_VORONOI = ("voronoi_alpha",)
 _SHAPED = ("penalty_exponent",)
 # The flags only --smooth elastic reads.
 _ELASTIC = tuple(s.public for s in specs(SmoothingParams) if s.public != "smooth")
@@ -223,7 +229,7 @@ def plan_config(args: argparse.Namespace) -> PlanConfig:
     given = explicit(args)
     if not info.penalty:
         stray = [f"--{n.replace('_', '-')}" for n in ("lambda", "penalty", *_INFLATION, *_BAND,
-                                                      *_SHAPED) if n in given]  # fmt: skip
+                                                      *_SHAPED, *_VORONOI) if n in given]  # fmt: skip
         if stray:
             raise UsageError(
                 f"{', '.join(stray)} applies to --planner clearance-astar only (every planner "
@@ -242,12 +248,16 @@ def plan_config(args: argparse.Namespace) -> PlanConfig:
     if info.penalty:
         mode = given_value(args, "penalty") if "penalty" in given else None
         mode = mode or resolve(args, PenaltyParams).penalty
-        stray = [f"--{n.replace('_', '-')}" for n in _BAND if n in given and mode != "band"]
+        stray = [f"--{n.replace('_', '-')}" for n in _BAND
+                 if n in given and mode not in ("band", "voronoi")]  # fmt: skip
+        stray += [f"--{n.replace('_', '-')}" for n in _VORONOI
+                  if n in given and mode != "voronoi"]  # fmt: skip
         stray += [f"--{n.replace('_', '-')}" for n in _SHAPED
                   if n in given and mode not in ("band", "centre")]  # fmt: skip
         if stray:
             raise UsageError(f"{', '.join(stray)} applies to --penalty band (and "
-                             "--penalty-exponent to centre too) only")  # fmt: skip
+                             "--penalty-exponent to centre too, --preferred-clearance to "
+                             "voronoi, --voronoi-alpha to voronoi alone) only")  # fmt: skip
     if not info.heuristic and "heuristic" in given:
         raise UsageError(f"--heuristic does not apply to --planner {search.planner}")
     if search.compat == "seed":
@@ -433,6 +443,8 @@ def _inflation_json(o: PlanOutcome) -> dict[str, Any]:
                 "nav2_fit": None if o.nav2_fit is None else o.nav2_fit.as_dict()}  # fmt: skip
     if p is not None and p.penalty == "centre":
         return {"penalty_exponent": p.penalty_exponent}
+    if p is not None and p.penalty == "voronoi":
+        return {"voronoi_alpha_m": p.voronoi_alpha, "voronoi_max_m": p.preferred_clearance}
     if p is None or p.penalty != "inflation":
         return {}
     return {"inflation_radius_m": p.inflation_radius, "cost_scaling_factor":

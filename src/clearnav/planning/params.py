@@ -11,8 +11,9 @@ from clearnav.planning.heuristics import Connectivity, HeuristicName
 __all__ = ["JUMP_POINTS", "PENALTY_MODES", "PLANNER_NAMES", "TIE_BREAKS", "JumpPoints",
            "PenaltyMode", "PenaltyParams", "PlannerName", "SearchParams", "TieBreak"]  # fmt: skip
 
-PenaltyMode = Literal["path", "priority", "inflation", "band", "centre"]
-PENALTY_MODES: tuple[PenaltyMode, ...] = ("path", "priority", "inflation", "band", "centre")
+PenaltyMode = Literal["path", "priority", "inflation", "band", "centre", "voronoi"]
+PENALTY_MODES: tuple[PenaltyMode, ...] = ("path", "priority", "inflation", "band", "centre",
+                                          "voronoi")  # fmt: skip
 PlannerName = Literal["clearance-astar", "astar", "dijkstra", "bfs", "gbfs"]
 JumpPoints = Literal["auto", "on", "off"]
 JUMP_POINTS: tuple[JumpPoints, ...] = ("auto", "on", "off")
@@ -41,6 +42,11 @@ class PenaltyParams:
     after Dolgov et al. 2010, normalised so that every passage's middle costs
     nothing, a doorway one cell wider than the robot's floor included).
 
+    ``penalty="voronoi"`` is Dolgov et al.'s Voronoi field as they wrote it (IJRR
+    2010), for comparison: length × (1 + λ·ρ), ρ = α/(α + d)·e/(d + e)·((d −
+    d_max)/d_max)² for d < d_max (d the clearance to obstacle edges, e the distance
+    to the medial axis, metres; α ``voronoi_alpha``, d_max ``preferred_clearance``).
+
     ``penalty="inflation"`` replaces λ/(d + 1) by Nav2's cost model (λ is then
     ignored): the cell's InflationLayer cost c(d) from its centre clearance d in
     metres, and Smac 2D's step cost, length × (1 + cost_travel_multiplier · c/252).
@@ -66,7 +72,8 @@ class PenaltyParams:
         "band: clearance in metres, length × (1 + λ·((P-d)/(P-F))^p) below the preferred "
         "clearance P, flat above it; centre: length × (1 + λ·t^p) with t the position "
         "across the passage (0 on its medial axis, 1 at the robot's floor), every "
-        "passage centred whatever its width; both optimal for their cost",
+        "passage centred whatever its width; voronoi: Dolgov et al.'s Voronoi field as "
+        "written (2010), for comparison; all optimal for their cost",
     )
     preferred_clearance: float = param(
         0.6,
@@ -77,6 +84,15 @@ class PenaltyParams:
         help="--penalty band: the preferred clearance P to obstacle edges; cells with "
         "more cost their length only, below it the cost rises to 1 + λ at the robot's "
         "floor (it must exceed the floor: robot radius + safety margin)",
+    )
+    voronoi_alpha: float = param(
+        0.5,
+        unit="m",
+        gt=0.0,
+        le=1e6,
+        metavar="M",
+        help="--penalty voronoi: Dolgov's α, the fall-off of the field with clearance "
+        "(its d_max is --preferred-clearance)",
     )
     penalty_exponent: float = param(
         2.0,

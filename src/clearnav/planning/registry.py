@@ -211,6 +211,7 @@ class GridPlanner:
         cost_travel_multiplier: float | None = None,
         preferred_clearance: float | None = None,
         penalty_exponent: float | None = None,
+        voronoi_alpha: float | None = None,
         min_clearance: float | None = None,
         clearance: ClearanceMap | None = None,
         metric: Metric | None = None,
@@ -242,7 +243,8 @@ class GridPlanner:
                      "cost_scaling_factor": cost_scaling_factor,
                      "cost_travel_multiplier": cost_travel_multiplier,
                      "preferred_clearance": preferred_clearance,
-                     "penalty_exponent": penalty_exponent}  # fmt: skip
+                     "penalty_exponent": penalty_exponent,
+                     "voronoi_alpha": voronoi_alpha}  # fmt: skip
             pen = PenaltyParams(
                 weight=default.weight if weight is None else weight,
                 penalty=default.penalty if penalty is None else penalty,
@@ -254,7 +256,7 @@ class GridPlanner:
                     cost_scaling_factor=cost_scaling_factor,
                     cost_travel_multiplier=cost_travel_multiplier,
                     preferred_clearance=preferred_clearance,
-                    penalty_exponent=penalty_exponent)  # fmt: skip
+                    penalty_exponent=penalty_exponent, voronoi_alpha=voronoi_alpha)  # fmt: skip
         if not info.heuristic:
             _refuse(info, heuristic=heuristic)
         if allow_inadmissible and info.name != "astar":
@@ -354,6 +356,7 @@ class GridPlanner:
             cost_travel_multiplier=p.cost_travel_multiplier if info.penalty else None,
             preferred_clearance=p.preferred_clearance if info.penalty else None,
             penalty_exponent=p.penalty_exponent if info.penalty else None,
+            voronoi_alpha=p.voronoi_alpha if info.penalty else None,
             connectivity=s.connectivity,
             corner_cutting=s.corner_cutting,
             heuristic=s.heuristic if info.heuristic else None,

@@ -90,6 +90,7 @@ __all__ = [
     "dijkstra",
     "greedy_best_first",
     "inflation_cost",
+    "voronoi_field",
     "warm_up",
 ]
 
@@ -883,6 +884,8 @@ def prepare(
             step_mult, h_scale = _band_array(world, penalty)
         elif penalty.penalty == "centre":
             step_mult, h_scale = _centre_array(world, penalty)
+        elif penalty.penalty == "voronoi":
+            step_mult, h_scale = _voronoi_array(world, penalty)
         elif penalty.penalty == "path":
             step_mult = _penalty_array(distance, lam, 1.0)
             # Every step costs at least its length times the smallest multiplier,
@@ -1045,6 +1048,50 @@ def _centre_array(world: World, penalty: PenaltyParams) -> tuple[NDArray[np.floa
         weight=penalty.weight, exponent=penalty.penalty_exponent,
     )  # fmt: skip
     # Cells on the axis cost their length alone, so the unscaled heuristic is tight.
+    return out, 1.0
+
+
+def voronoi_field(
+    clearance_m: NDArray[np.float64],
+    to_axis_m: NDArray[np.float64],
+    *,
+    alpha_m: float,
+    max_m: float,
+) -> NDArray[np.float64]:
+    """Dolgov et al.'s Voronoi field ρ in [0, 1] (IJRR 2010, eq. 4), as they wrote it.
+
+    ρ = α/(α + d) · e/(d + e) · ((d − d_max)/d_max)² for d < d_max, else 0; d the
+    distance to the nearest obstacle, e the distance to the nearest edge of the
+    generalized Voronoi diagram (the medial axis), metres. 0 on the axis; where d
+    and e are both 0 (an axis cell on an obstacle) 0.
+
+    >>> voronoi_field(np.array([0.0, 0.5, 0.5, 2.0]), np.array([1.0, 0.5, 0.0, 1.0]),
+    ...               alpha_m=0.5, max_m=1.0).round(4).tolist()
+    [1.0, 0.0625, 0.0, 0.0]
+    """
+    d = np.maximum(np.asarray(clearance_m, dtype=np.float64), 0.0)
+    e = np.maximum(np.asarray(to_axis_m, dtype=np.float64), 0.0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        share = np.where(np.isfinite(e) & (d + e > 0.0), e / (d + e), 0.0)
+    decay = alpha_m / (alpha_m + d) * ((d - max_m) / max_m) ** 2
+    return np.where(d < max_m, decay * np.clip(share, 0.0, 1.0), 0.0)
+
+
+def _voronoi_array(world: World, penalty: PenaltyParams) -> tuple[NDArray[np.float64], float]:
+    """Padded flat 1 + λ·ρ of Dolgov's Voronoi field on a navigation map, and 1 (the least)."""
+    nav = world.navigation_map
+    distance = world.floor_distance
+    if nav is None or distance is None:
+        raise ParameterError(
+            "penalty 'voronoi' needs a NavigationMap (its medial axis); build one with "
+            "clearnav.grid.navigation_map"
+        )
+    res = world.grid.resolution_m
+    axis = medial_axis(nav)
+    out = padded_full(distance.shape, 1.0, np.float64)
+    rho = voronoi_field(distance * res, axis.distance_to_axis_cells * res,
+                        alpha_m=penalty.voronoi_alpha, max_m=penalty.preferred_clearance)  # fmt: skip
+    interior(out, distance.shape)[...] = 1.0 + penalty.weight * rho
     return out, 1.0
 
 

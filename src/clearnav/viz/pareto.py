@@ -16,7 +16,8 @@ __all__ = ["plot_pareto"]
 
 # Okabe-Ito colours per cost model; line style and marker per smoothing.
 _COLOURS = {"astar": "#000000", "path": "#0072b2", "priority": "#d55e00",
-            "inflation": "#009e73", "band": "#cc79a7", "centre": "#e69f00"}  # fmt: skip
+            "inflation": "#009e73", "band": "#cc79a7", "centre": "#e69f00",
+            "voronoi": "#56b4e9"}  # fmt: skip
 _SMOOTH: dict[str, tuple[Literal["-", ":", "--"], str]] = {
     "none": ("-", "o"), "shortcut": (":", "^"), "elastic": ("--", "s"),
 }  # fmt: skip
