@@ -28,10 +28,12 @@ clearnav_planner:
     compat: ''
     # penalty weight λ of Clearance A* (the paper's recommended 8) (in [0, 1e+06]); default: 8
     lambda: 8.0
-    # path: each step costs length × (1 + λ/(d+1)), optimal for that cost; priority: the paper's formula, λ/(d+1) added to f only; inflation: Nav2's inflation-layer cost as Smac 2D's step cost (λ ignored), optimal for that cost; band: clearance in metres, length × (1 + λ·((P-d)/(P-F))^p) below the preferred clearance P, flat above it; centre: length × (1 + λ·t^p) with t the position across the passage (0 on its medial axis, 1 at the robot's floor), every passage centred whatever its width; both optimal for their cost; default: path
+    # path: each step costs length × (1 + λ/(d+1)), optimal for that cost; priority: the paper's formula, λ/(d+1) added to f only; inflation: Nav2's inflation-layer cost as Smac 2D's step cost (λ ignored), optimal for that cost; band: clearance in metres, length × (1 + λ·((P-d)/(P-F))^p) below the preferred clearance P, flat above it; centre: length × (1 + λ·t^p) with t the position across the passage (0 on its medial axis, 1 at the robot's floor), every passage centred whatever its width; voronoi: Dolgov et al.'s Voronoi field as written (2010), for comparison; all optimal for their cost; default: path
     penalty: path
     # --penalty band: the preferred clearance P to obstacle edges; cells with more cost their length only, below it the cost rises to 1 + λ at the robot's floor (it must exceed the floor: robot radius + safety margin) [m] (in (0, 1e+06]); default: 0.6
     preferred_clearance: 0.6
+    # --penalty voronoi: Dolgov's α, the fall-off of the field with clearance (its d_max is --preferred-clearance) [m] (in (0, 1e+06]); default: 0.5
+    voronoi_alpha: 0.5
     # --penalty band and centre: the shape p of the rise (1 linear; larger: flat in the middle, steep near the floor) (in [1, 16]); default: 2
     penalty_exponent: 2.0
     # --penalty inflation: Nav2's inflation_radius, the cost is 0 beyond it (nav2_params.yaml's 0.7) [m] (in [0, 1e+06]); default: 0.7
