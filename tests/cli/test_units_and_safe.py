@@ -125,5 +125,8 @@ def test_json_keeps_inputs_and_has_no_float_noise(capsys: pytest.CaptureFixture[
     corridor = run_json(capsys, "plan", "scenario:corridor", "--start", "20", "104", "--goal",
                         "260", "16")  # fmt: skip
     assert corridor["min_clearance_m"] == 0.6
-    text = json.dumps(corridor)
+    # Timings are measured, not computed from inputs: a wall time of exactly 970 µs reads
+    # 0.9700000009 ms (a nanosecond clock in float seconds), about once in a thousand runs.
+    timings = {k for k in corridor if k.endswith("_ms")}
+    text = json.dumps({k: v for k, v in corridor.items() if k not in timings})
     assert not re.search(r"\d\.\d*(0000000|9999999)\d", text), "float noise in the JSON"
