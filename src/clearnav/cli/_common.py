@@ -187,6 +187,17 @@ def add_map_flags(p: Any) -> None:
     )  # fmt: skip
 
 
+def load_named_map(spec: str, args: Any) -> Any:
+    """One of a bench's maps with ``--resolution``/``--origin``, its errors naming the map."""
+    from clearnav.maps import load_map
+
+    origin = None if args.origin is None else (args.origin[0], args.origin[1])
+    try:
+        return load_map(spec, resolution_m=args.resolution, origin_m=origin)
+    except ParameterError as exc:
+        raise UsageError(f"{spec}: {exc}") from None
+
+
 def load_map_of(args: Any) -> tuple[Any, str]:
     """The map named by ``args.map`` with ``--resolution``/``--origin``, and where its
     resolution came from (for the text output)."""

@@ -29,6 +29,7 @@ from clearnav.cli._common import (
     UsageError,
     add_map_flags,
     add_quiet_flag,
+    load_named_map,
     plot_dir,
     print_json,
 )
@@ -37,7 +38,6 @@ from clearnav.cli.plan import LIMIT_NAMES
 from clearnav.errors import ParameterError
 from clearnav.grid.navmap import ClearanceParams
 from clearnav.grid.occupancy import OccupancyGrid
-from clearnav.maps import load_map
 from clearnav.planning import SMOOTH_MODES, MetricsParams
 from clearnav.robot.params import RobotParams
 
@@ -110,15 +110,6 @@ def config_from_args(args: argparse.Namespace) -> ParetoConfig:
         )  # fmt: skip
     except ParameterError as exc:
         raise UsageError(str(exc)) from None
-
-
-def _load(spec: str, args: argparse.Namespace) -> OccupancyGrid:
-    """A map with --resolution/--origin, its errors naming the map."""
-    origin = None if args.origin is None else (args.origin[0], args.origin[1])
-    try:
-        return load_map(spec, resolution_m=args.resolution, origin_m=origin)
-    except ParameterError as exc:
-        raise UsageError(f"{spec}: {exc}") from None
 
 
 def _same(a: VariantSummary, b: VariantSummary) -> bool:
@@ -213,7 +204,9 @@ def report_json(r: ParetoReport) -> dict[str, Any]:
 def run(args: argparse.Namespace) -> int:
     config = config_from_args(args)
     folder = plot_dir(args.plot)
-    grids = [_load(str(m), args) for m in args.maps]  # a bad map fails before any work
+    grids: list[OccupancyGrid] = [
+        load_named_map(str(m), args) for m in args.maps
+    ]  # a bad map fails before any work
     jobs = args.jobs if args.jobs is not None else min(len(grids), os.cpu_count() or 1)
     if jobs < 1:
         raise UsageError(f"--jobs must be an integer >= 1, got {jobs}")

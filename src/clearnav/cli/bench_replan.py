@@ -20,12 +20,18 @@ from clearnav.bench.replan import (
     run_replan_bench,
     summary_rows,
 )
-from clearnav.cli._common import EXIT_OK, UsageError, add_map_flags, add_quiet_flag, print_json
+from clearnav.cli._common import (
+    EXIT_OK,
+    UsageError,
+    add_map_flags,
+    add_quiet_flag,
+    load_named_map,
+    print_json,
+)
 from clearnav.cli._flags import add_schema_flags, mark_parser, resolve
 from clearnav.cli.plan import LIMIT_NAMES
 from clearnav.errors import ParameterError
 from clearnav.grid.navmap import ClearanceParams, navigation_map
-from clearnav.maps import load_map
 from clearnav.planning import PenaltyParams, SearchParams
 from clearnav.planning.replan import ReplanParams
 from clearnav.robot.params import RobotParams
@@ -132,16 +138,11 @@ def report_text(r: ReplanReport) -> str:
 
 def run(args: argparse.Namespace) -> int:
     config = config_from_args(args)
-    origin = None if args.origin is None else (args.origin[0], args.origin[1])
     robot = resolve(args, RobotParams)
     clearance = resolve(args, ClearanceParams)
-    navs = []
-    for spec in args.maps:  # a bad map fails before any work
-        try:
-            grid = load_map(str(spec), resolution_m=args.resolution, origin_m=origin)
-        except ParameterError as exc:
-            raise UsageError(f"{spec}: {exc}") from None
-        navs.append(navigation_map(grid, clearance, robot_radius_m=robot.robot_radius_m))
+    # A bad map fails before any work.
+    navs = [navigation_map(load_named_map(str(spec), args), clearance,
+                           robot_radius_m=robot.robot_radius_m) for spec in args.maps]  # fmt: skip
     t0 = time.perf_counter()
     reports = []
     for nav in navs:
