@@ -563,9 +563,12 @@ class GridPlanner:
         if cells.shape[0] == 1:
             return 0.0
         step = np.diff(xy, axis=0)
-        pairs = zip(p.nb.move_dx.tolist(), p.nb.move_dy.tolist(), strict=True)
-        moves = {(dx, dy): k for k, (dx, dy) in enumerate(pairs)}
-        k = np.array([moves.get((int(dx), int(dy)), -1) for dx, dy in step], dtype=np.int64)
+        if np.abs(step).max() > 1:
+            return math.inf
+        # Each move of the neighbourhood by its (dx + 1) * 3 + (dy + 1); -1 for none.
+        move_of = np.full(9, -1, dtype=np.int64)
+        move_of[(p.nb.move_dx + 1) * 3 + (p.nb.move_dy + 1)] = np.arange(p.nb.move_dx.shape[0])
+        k = move_of[(step[:, 0] + 1) * 3 + (step[:, 1] + 1)]
         if (k < 0).any():
             return math.inf
         frm = cells[:-1]
