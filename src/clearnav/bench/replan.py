@@ -161,18 +161,27 @@ def _places(
     return out
 
 
+@dataclass(frozen=True)
+class _Run:
+    """One robot's walk: its keeper holds the replans, replacements, flips and distances."""
+
+    reached: bool
+    keeper: PathKeeper | None  # None: the pair had no path to begin with
+    travelled_m: float
+    invalid_kept: int
+
+
 def _walk(
     nav: NavigationMap, cfg: ReplanBenchConfig, pair: PlanningPair, hysteresis: float
-) -> tuple[bool, int, int, int, list[float], float, int, int]:
-    """One robot run: (reached, replans, replacements, flips, distances, travelled m, bad,
-    optional flips)."""
+) -> _Run:
+    """One robot run from the pair's start, replanning every tick."""
     planner = GridPlanner.from_params(nav, cfg.search, cfg.penalty)
     keeper = PathKeeper(planner, replace(cfg.replan, replan_hysteresis=hysteresis))
     res = nav.grid.resolution_m
     rng = np.random.default_rng([cfg.seed, pair.index])
     first = planner.plan(pair.start, pair.goal)
     if not first.found:
-        return False, 0, 0, 0, [], 0.0, 0, 0
+        return _Run(False, None, 0.0, 0)
     places = _places(nav, first.path_cells, rng, cfg.max_ticks // cfg.obstacle_every + 1,
                      (cfg.obstacle_near_m, cfg.obstacle_far_m))  # fmt: skip
     jitter = np.random.default_rng([cfg.seed, pair.index, 1]).random((cfg.max_ticks, 2))
@@ -214,8 +223,7 @@ def _walk(
         robot = landed if planner.path_cost([landed]) == 0.0 else (int(target[0]),
                                                                     int(target[1]))  # fmt: skip
     reached = robot == pair.goal
-    return (reached, keeper.replans, keeper.replacements, keeper.flips, keeper.distances_m,
-            travelled, bad, keeper.optional_flips)  # fmt: skip
+    return _Run(reached, keeper, travelled, bad)
 
 
 def run_replan_bench(
@@ -264,13 +272,18 @@ def run_replan_bench(
             if progress is not None:
                 progress(done, total)
         n = max(1, len(runs))
-        distances = [d for r in runs for d in r[4]]
+        keepers = [r.keeper for r in runs if r.keeper is not None]
+        distances = [d for k in keepers for d in k.distances_m]
+
         summary.append(ReplanSummary(
-            hysteresis=h, pairs=len(runs), reached=sum(r[0] for r in runs),
-            replans=sum(r[1] for r in runs) / n, replacements=sum(r[2] for r in runs) / n,
-            flips=sum(r[3] for r in runs) / n, optional_flips=sum(r[7] for r in runs) / n,
+            hysteresis=h, pairs=len(runs), reached=sum(r.reached for r in runs),
+            replans=sum(k.replans for k in keepers) / n,
+            replacements=sum(k.replacements for k in keepers) / n,
+            flips=sum(k.flips for k in keepers) / n,
+            optional_flips=sum(k.optional_flips for k in keepers) / n,
             mean_distance_m=float(np.mean(distances)) if distances else 0.0,
-            travelled_m=sum(r[5] for r in runs) / n, invalid_kept=sum(r[6] for r in runs),
+            travelled_m=sum(r.travelled_m for r in runs) / n,
+            invalid_kept=sum(r.invalid_kept for r in runs),
         ))  # fmt: skip
     return ReplanReport(map_name, cfg, pairs, tuple(summary))
 
