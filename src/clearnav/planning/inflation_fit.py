@@ -20,6 +20,7 @@ wins.
 from __future__ import annotations
 
 import math
+import weakref
 from dataclasses import dataclass
 
 import numpy as np
@@ -32,6 +33,10 @@ from clearnav.planning.search import band_multiplier, inflation_cost
 __all__ = ["InflationFit", "fit_inflation"]
 
 _SCALING_FACTORS = np.geomspace(0.25, 128.0, 64)
+# The fits made, per navigation map and band: the workbench and the ROS node answer
+# many plans on one map, and a fit costs up to 0.3 s on the largest shared map.
+_FITS: weakref.WeakKeyDictionary[NavigationMap, dict[PenaltyParams, InflationFit]]
+_FITS = weakref.WeakKeyDictionary()
 
 
 @dataclass(frozen=True)
@@ -98,7 +103,8 @@ def fit_inflation(nav: NavigationMap, penalty: PenaltyParams) -> InflationFit:
     -------
     InflationFit
         The parameters and the fit's error. A map with no passable cell within
-        2P of an obstacle gives C = 0 and zero error (nothing to imitate).
+        2P of an obstacle gives C = 0 and zero error (nothing to imitate). Made
+        once per map and band (later calls return it).
 
     Raises
     ------
@@ -118,6 +124,13 @@ def fit_inflation(nav: NavigationMap, penalty: PenaltyParams) -> InflationFit:
     """
     if penalty.penalty != "band":
         raise ParameterError(f"fit_inflation needs penalty='band', got {penalty.penalty!r}")
+    known = _FITS.setdefault(nav, {})
+    if penalty not in known:
+        known[penalty] = _fit(nav, penalty)
+    return known[penalty]
+
+
+def _fit(nav: NavigationMap, penalty: PenaltyParams) -> InflationFit:
     res = nav.grid.resolution_m
     floor = nav.min_clearance_cells
     preferred = penalty.preferred_clearance / res
