@@ -73,24 +73,16 @@ def _column_pass(
                     out[y, x] = below
 
 
-@njit(cache=True)
-def _lower_envelope(
-    f: NDArray[np.float64],
-    offset: float,
-    v: NDArray[np.int32],
-    z: NDArray[np.float64],
-    out: NDArray[np.float64],
-) -> None:
-    """1-D FH transform ``out[q] = min_p (q + offset - p)^2 + f[p]``, squared.
+@njit(cache=True, inline="always")
+def lower_envelope(f: NDArray[np.float64], v: NDArray[np.int32], z: NDArray[np.float64]) -> int:
+    """The lower envelope of the parabolas ``(u - p)^2 + f[p]``: the index of its last one.
 
-    The lower envelope of one parabola per sample ``p`` of ``f`` (length m), apex
-    at ``p`` and height ``f[p]``, read at ``q + offset`` for each ``q`` of ``out``
-    (length n). Samples with ``f[p] = inf`` are skipped because ``inf - inf`` has
-    no meaning in the intersection formula; ``out`` is ``inf`` everywhere when all
-    are. With heights in multiples of 1/4 and an offset of 0 or 1/2, every sum and
-    square is exact in float64. ``v`` (int32, >= m) and ``z`` (float64, >= m + 1)
-    are scratch space for the parabola apexes and the envelope breakpoints; ``out``
-    must not alias ``f``.
+    On return ``v[0..k]`` are the apexes of the parabolas on the envelope, left to
+    right, and ``z[0..k+1]`` its breakpoints (``z[0] = -inf``, ``z[k+1] = inf``), so
+    parabola ``v[j]`` is lowest for ``z[j] <= u <= z[j+1]``; the one met first from
+    the left wins a tie. Samples with ``f[p] = inf`` are skipped (``inf - inf`` has
+    no meaning in the intersection formula). Returns k, or -1 when every sample is
+    inf. ``v`` (int32, >= m) and ``z`` (float64, >= m + 1) are written.
     """
     m = f.shape[0]
     k = -1
@@ -115,11 +107,34 @@ def _lower_envelope(
         k += 1
         v[k] = p
         z[k] = s
-    if k < 0:
+    if k >= 0:
+        z[k + 1] = np.inf
+    return k
+
+
+@njit(cache=True)
+def _lower_envelope(
+    f: NDArray[np.float64],
+    offset: float,
+    v: NDArray[np.int32],
+    z: NDArray[np.float64],
+    out: NDArray[np.float64],
+) -> None:
+    """1-D FH transform ``out[q] = min_p (q + offset - p)^2 + f[p]``, squared.
+
+    The lower envelope of one parabola per sample ``p`` of ``f`` (length m), apex
+    at ``p`` and height ``f[p]``, read at ``q + offset`` for each ``q`` of ``out``
+    (length n). Samples with ``f[p] = inf`` are skipped because ``inf - inf`` has
+    no meaning in the intersection formula; ``out`` is ``inf`` everywhere when all
+    are. With heights in multiples of 1/4 and an offset of 0 or 1/2, every sum and
+    square is exact in float64. ``v`` (int32, >= m) and ``z`` (float64, >= m + 1)
+    are scratch space for the parabola apexes and the envelope breakpoints; ``out``
+    must not alias ``f``.
+    """
+    if lower_envelope(f, v, z) < 0:
         for q in range(out.shape[0]):
             out[q] = np.inf
         return
-    z[k + 1] = np.inf
     j = 0
     for q in range(out.shape[0]):
         u = q + offset

@@ -22,6 +22,8 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
+from clearnav.grid._distance_kernels import lower_envelope
+
 __all__ = ["feature_transform", "label8", "mark_axis"]
 
 
@@ -60,38 +62,19 @@ def _row_features(
     ``fy`` (length n) holds, per column, the row of its nearest blocked cell (-1:
     none); on return ``fx``/``fy`` hold the column and row of the nearest blocked
     cell (-1 both when the grid has none). The lower envelope of the parabolas
-    ``(q - p)^2 + f[p]`` as in :func:`clearnav.grid._distance_kernels._lower_envelope`,
+    ``(q - p)^2 + f[p]`` (:func:`clearnav.grid._distance_kernels.lower_envelope`),
     keeping the apex ``p``; the parabola met first from the left wins a tie. ``f``,
     ``rows`` (n), ``v`` (n), ``z`` (n + 1) are scratch space; ``y`` is fixed by the
     caller through ``f``.
     """
     n = fy.shape[0]
-    k = -1
     for p in range(n):
         rows[p] = fy[p]
-        if f[p] == np.inf:
-            continue
-        if k < 0:
-            k = 0
-            v[0] = p
-            z[0] = -np.inf
-            continue
-        while True:
-            a = v[k]
-            s = ((f[p] + p * p) - (f[a] + a * a)) / (2.0 * (p - a))
-            if s <= z[k]:
-                k -= 1
-            else:
-                break
-        k += 1
-        v[k] = p
-        z[k] = s
-    if k < 0:
+    if lower_envelope(f, v, z) < 0:
         for q in range(n):
             fx[q] = -1
             fy[q] = -1
         return
-    z[k + 1] = np.inf
     j = 0
     for q in range(n):
         while z[j + 1] < q:
