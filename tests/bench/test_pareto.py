@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
 from dataclasses import replace
@@ -9,12 +10,15 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from clearnav.bench.pareto import (
     SHIPPED,
     ParetoConfig,
     Variant,
     VariantSummary,
+    best_pick,
     default_variants,
     leaders,
     paired_bootstrap,
@@ -51,6 +55,76 @@ def test_paired_bootstrap_covers_a_known_shift_and_not_zero() -> None:
     assert same == (0.0, 0.0, 0.0)
     with pytest.raises(ParameterError):
         paired_bootstrap([], [])
+
+
+def _brute_best(x: np.ndarray, y: np.ndarray, budget: float) -> float | None:
+    """The most mean clearance over every choice of one path per pair (None: none fits)."""
+    cols = [j for j in range(x.shape[1]) if np.isfinite(x[:, j]).any()]
+    if not cols:
+        return None
+    options = [[i for i in range(x.shape[0]) if np.isfinite(x[i, j])] for j in cols]
+    best = None
+    for choice in itertools.product(*options):
+        if np.mean([x[c, j] for c, j in zip(choice, cols, strict=True)]) <= budget + 1e-9:
+            got = float(np.mean([y[c, j] for c, j in zip(choice, cols, strict=True)]))
+            best = got if best is None else max(best, got)
+    return best
+
+
+@settings(max_examples=150, deadline=None)
+@given(
+    st.integers(1, 4).flatmap(
+        lambda p: st.integers(1, 4).flatmap(
+            lambda n: st.tuples(
+                st.lists(
+                    st.lists(st.one_of(st.none(), st.integers(-300, 1500)), min_size=n, max_size=n),
+                    min_size=p,
+                    max_size=p,
+                ),
+                st.lists(
+                    st.lists(st.floats(0.0, 2.0), min_size=n, max_size=n), min_size=p, max_size=p
+                ),
+            )
+        )
+    ),
+    st.integers(0, 1000),
+)
+def test_best_pick_is_the_exact_best_choice_within_the_budget(
+    xy: tuple[list[list[int | None]], list[list[float]]], budget_cpct: int
+) -> None:
+    # Extra lengths on the pick's 0.01 % grid, so the dynamic programme is exact.
+    x = np.array([[np.nan if v is None else v / 100.0 for v in row] for row in xy[0]])
+    y = np.array(xy[1])
+    budget = budget_cpct / 100.0
+    want = _brute_best(x, y, budget)
+    if want is None:
+        if np.isfinite(x).any():
+            with pytest.raises(ParameterError, match="within"):
+                best_pick(x, y, budget)
+        return
+    pick = best_pick(x, y, budget)
+    cols = np.flatnonzero(np.isfinite(x).any(axis=0))
+    assert (pick[cols] >= 0).all() and (pick[np.setdiff1d(np.arange(x.shape[1]), cols)] == -1).all()
+    assert np.mean(x[pick[cols], cols]) <= budget + 1e-9
+    assert np.mean(y[pick[cols], cols]) == pytest.approx(want, abs=1e-12)
+
+
+def test_best_pick_spends_the_budget_where_it_buys_most_and_refuses_bad_input() -> None:
+    # Pair 0 gains 0.1 m for +10 %, pair 1 gains 0.4 m: at +5 % on average only pair 1
+    # can take its detour, at +10 % both.
+    x = [[0.0, 0.0], [10.0, 10.0]]
+    y = [[0.5, 0.5], [0.6, 0.9]]
+    assert best_pick(x, y, 5.0).tolist() == [0, 1]
+    assert best_pick(x, y, 10.0).tolist() == [1, 1]
+    assert best_pick(x, y, 0.0).tolist() == [0, 0]
+    # Smoothed paths shorter than the baseline pay for detours elsewhere.
+    assert best_pick([[-6.0, 0.0], [0.0, 4.0]], [[0.1, 0.2], [0.3, 0.9]], 0.0).tolist() == [0, 1]
+    with pytest.raises(ParameterError, match="one shape"):
+        best_pick([[0.0]], [[0.0, 1.0]], 5.0)
+    with pytest.raises(ParameterError, match="budget_pct"):
+        best_pick(x, y, math.nan)
+    with pytest.raises(ParameterError, match=r"within \+1 %"):
+        best_pick([[2.0]], [[0.5]], 1.0)
 
 
 def test_the_sweep_has_every_knob_and_marks_nav2_defaults() -> None:
@@ -138,6 +212,12 @@ def test_a_small_run_end_to_end() -> None:
         clear = [c for _, _, c, _ in v.ranking]
         assert clear == sorted(clear, reverse=True)
         assert all(extra <= v.budget_pct + 1e-9 for *_, extra in v.ranking)
+        # The best pick chooses among every planned path, the leader's among them: it
+        # keeps at least the leader's clearance (less one 0.01 % length step of rounding).
+        assert v.best_pick_m >= clear[0] - 1e-3
+        assert v.headroom_m >= -1e-3
+        assert v.saturated == (not (v.headroom_ci_low_m > 0 and v.headroom_m >= 1e-3))
+        assert v.headroom_words.startswith("the best pick of all paths")
     assert r.closed_loop and {c.controller for c in r.closed_loop} == {"pure-pursuit", "regulated"}
     assert all(c.runs == 1 for c in r.closed_loop)
 

@@ -20,6 +20,14 @@ length is within the budget, ranks the methods, and tests the leader against the
 runner-up with a paired bootstrap over the query pairs (95 % interval of the
 mean difference; "a tie" when it covers 0). The leaders at +5 % are then followed
 in closed loop by the four controllers.
+
+Each verdict also says how much room is left above its leader: the *best pick*
+takes, pair by pair and in hindsight, whichever of all the planned paths (every
+variant, every smoothing) gives the most clearance while the mean extra length
+stays within the budget (:func:`best_pick`, an exact multiple-choice knapsack).
+No method that chooses among these paths can do better; when the best pick is
+not itself significantly ahead of the leader, no method can lead it
+significantly, and the cell is *saturated*.
 """
 
 from __future__ import annotations
@@ -58,8 +66,8 @@ from clearnav.robot import RobotState
 from clearnav.sim import SimParams, SimResult, simulate
 
 __all__ = ["FAMILIES", "BudgetVerdict", "ClosedLoopRow", "Family", "ParetoConfig",
-           "ParetoRecord", "ParetoReport", "Variant", "VariantSummary", "default_variants",
-           "paired_bootstrap", "pareto_front", "run_pareto"]  # fmt: skip
+           "ParetoRecord", "ParetoReport", "Variant", "VariantSummary", "best_pick",
+           "default_variants", "paired_bootstrap", "pareto_front", "run_pareto"]  # fmt: skip
 
 Family = Literal["astar", "path", "priority", "inflation", "band", "centre", "voronoi"]
 FAMILIES: dict[Family, str] = {
@@ -101,6 +109,9 @@ VORONOI_LAMBDAS = (4.0, 16.0, 64.0)
 BUDGETS_PCT = (2.0, 5.0, 10.0)
 # Clearance differences below this are called a tie whatever the bootstrap says.
 _PRACTICAL_M = 0.001
+# The best pick's length grid: extra lengths are rounded up to this (%), so the pick
+# never exceeds its budget and can fall short of the exact optimum by one step per pair.
+_PICK_STEP_PCT = 0.01
 
 
 @dataclass(frozen=True)
@@ -272,11 +283,32 @@ class BudgetVerdict:
     ci_low_m: float
     ci_high_m: float
     words: str
+    best_pick_m: float = math.nan
+    headroom_m: float = math.nan
+    headroom_ci_low_m: float = math.nan
+    headroom_ci_high_m: float = math.nan
 
     @property
     def significant(self) -> bool:
         """Whether the leader leads by 1 mm or more with a 95 % interval above 0."""
         return self.ci_low_m > 0.0 and self.difference_m >= _PRACTICAL_M
+
+    @property
+    def saturated(self) -> bool:
+        """Whether even the best pick of the planned paths fails to lead the leader significantly."""
+        return not (self.headroom_ci_low_m > 0.0 and self.headroom_m >= _PRACTICAL_M)
+
+    @property
+    def headroom_words(self) -> str:
+        """The room above the leader, in words ("" when there is no leader to measure)."""
+        if math.isnan(self.headroom_m):
+            return ""
+        call = ("saturated: no method can lead it significantly" if self.saturated
+                else "room for a method to lead it")  # fmt: skip
+        return (f"the best pick of all paths pair by pair (in hindsight, within the budget) "
+                f"keeps {self.best_pick_m:.3f} m, {self.headroom_m:+.4f} m over the leader "
+                f"(95 % interval {self.headroom_ci_low_m:+.4f}..{self.headroom_ci_high_m:+.4f} m): "
+                f"{call}")  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -383,6 +415,94 @@ def paired_bootstrap(
     return float(d.mean()), float(lo), float(hi)
 
 
+def best_pick(extra_pct: ArrayLike, clearance_m: ArrayLike, budget_pct: float) -> NDArray[np.intp]:
+    """Which path to take on each pair for the most mean clearance within a mean length budget.
+
+    A multiple-choice knapsack, solved exactly by dynamic programming over the
+    total extra length on a 0.01 % grid (each path's extra length rounded up, so
+    the pick's mean extra length never exceeds the budget). Each pair's dominated
+    paths (no shorter and no clearer than another) are dropped first.
+
+    Parameters
+    ----------
+    extra_pct, clearance_m : (P, N) float arrays
+        Each of P candidate paths on each of N pairs: extra length against the
+        shortest path (%) and clearance (m); ``nan`` where that path is missing.
+    budget_pct : float
+        The budget on the mean extra length over the pairs (%).
+
+    Returns
+    -------
+    (N,) intp
+        The candidate taken on each pair; -1 on a pair with no candidate (it is
+        left out of the mean).
+
+    Raises
+    ------
+    ParameterError
+        The arrays differ in shape or are not 2-D, the budget is negative or not
+        finite, or no choice of one candidate per pair fits the budget.
+
+    Examples
+    --------
+    Two pairs, budget +5 % on average: the detour that buys more goes to the pair
+    where it buys more.
+
+    >>> best_pick([[0.0, 0.0], [10.0, 10.0]], [[0.5, 0.5], [0.6, 0.9]], 5.0).tolist()
+    [0, 1]
+    """
+    x = np.asarray(extra_pct, dtype=np.float64)
+    y = np.asarray(clearance_m, dtype=np.float64)
+    if x.ndim != 2 or x.shape != y.shape:
+        raise ParameterError(f"extra_pct and clearance_m must be two (P, N) arrays of one shape, "
+                             f"got {x.shape} and {y.shape}")  # fmt: skip
+    if not math.isfinite(budget_pct) or budget_pct < 0.0:
+        raise ParameterError(f"budget_pct must be finite and >= 0, got {budget_pct}")
+    ok = np.isfinite(x) & np.isfinite(y)
+    pairs = np.flatnonzero(ok.any(axis=0))
+    fronts: list[tuple[NDArray[np.intp], NDArray[np.int64], NDArray[np.float64]]] = []
+    for j in pairs:
+        idx = np.flatnonzero(ok[:, j])
+        steps = np.ceil(x[idx, j] / _PICK_STEP_PCT - 1e-9).astype(np.int64)
+        order = np.lexsort((-y[idx, j], steps))  # shortest first, clearest first among equals
+        keep = []
+        best = -math.inf
+        for o in order:
+            if y[idx[o], j] > best:
+                keep.append(o)
+                best = y[idx[o], j]
+        front = np.asarray(keep, dtype=np.intp)
+        fronts.append((idx[front], steps[front], y[idx[front], j]))
+    # Steps are counted above each pair's shortest candidate, so that smoothed paths
+    # shorter than the baseline (negative extra length) need no special case.
+    base = sum(int(f[1][0]) for f in fronts)
+    cap = math.floor(len(pairs) * budget_pct / _PICK_STEP_PCT + 1e-9) - base
+    if cap < 0:
+        raise ParameterError(f"no choice of one path per pair keeps the mean extra length "
+                             f"within +{budget_pct:g} %")  # fmt: skip
+    value = np.full(cap + 1, -np.inf)
+    value[0] = 0.0
+    taken = np.zeros((len(fronts), cap + 1), dtype=np.int16)
+    for i, (_, steps, gain) in enumerate(fronts):
+        new = np.full(cap + 1, -np.inf)
+        for c, (w, g) in enumerate(zip(steps - steps[0], gain, strict=True)):
+            if w > cap:
+                break
+            cand = value[: cap + 1 - w] + g
+            better = cand > new[w:]
+            new[w:][better] = cand[better]
+            taken[i, w:][better] = c
+        value = new
+    out = np.full(x.shape[1], -1, dtype=np.intp)
+    used = int(np.argmax(value))
+    for i in range(len(fronts) - 1, -1, -1):
+        idx, steps, _ = fronts[i]
+        k = int(taken[i, used])
+        out[pairs[i]] = idx[k]
+        used -= int(steps[k] - steps[0])
+    return out
+
+
 def run_pareto(
     grid: OccupancyGrid,
     config: ParetoConfig | None = None,
@@ -480,8 +600,9 @@ def run_pareto(
         if progress is not None:
             progress(len(pairs) + k + 1, total)
     summary = _summarise(cfg, records, len(pairs))
+    candidates = _candidates(cfg, records, len(pairs))
     verdicts = tuple(
-        _verdict(cfg, summary, records, budget, measure)
+        _verdict(cfg, summary, records, budget, measure, candidates)
         for measure in ("mean", "min")
         for budget in cfg.budgets_pct
     )
@@ -592,12 +713,46 @@ def leaders(
     return sorted(best.values(), key=lambda r: -getattr(r, key))
 
 
+def _candidates(
+    cfg: ParetoConfig, records: Sequence[ParetoRecord], n_pairs: int
+) -> dict[str, NDArray[np.float64]]:
+    """Every planned path (variant × smoothing) on every pair: extra length, mean and min clearance."""
+    index = _index(records)
+    base = _per_pair(index, cfg.variants[0].name, "none", n_pairs, "length_m")
+    keys = sorted(index)
+    length = np.array([_per_pair(index, v, m, n_pairs, "length_m") for v, m in keys])
+    return {
+        "extra": 100.0 * (length / base - 1.0),  # nan where A* (the baseline) found none
+        "mean": np.array([_per_pair(index, v, m, n_pairs, "mean_clearance_m") for v, m in keys]),
+        "min": np.array([_per_pair(index, v, m, n_pairs, "min_clearance_m") for v, m in keys]),
+    }
+
+
+def _headroom(
+    cfg: ParetoConfig,
+    candidates: dict[str, NDArray[np.float64]],
+    leader: NDArray[np.float64],
+    budget: float,
+    measure: Literal["mean", "min"],
+) -> tuple[float, float, float, float]:
+    """The best pick's mean clearance, and its lead over the leader with the 95 % interval."""
+    values = candidates[measure]
+    pick = best_pick(candidates["extra"], values, budget)
+    got = np.flatnonzero(pick >= 0)
+    best = np.full(len(pick), np.nan)
+    best[got] = values[pick[got], got]
+    ok = np.isfinite(best) & np.isfinite(leader)
+    d, lo, hi = paired_bootstrap(best[ok], leader[ok], resamples=cfg.bootstrap, seed=cfg.seed)
+    return float(np.nanmean(best)), d, lo, hi
+
+
 def _verdict(
     cfg: ParetoConfig,
     summary: Sequence[VariantSummary],
     records: Sequence[ParetoRecord],
     budget: float,
     measure: Literal["mean", "min"],
+    candidates: dict[str, NDArray[np.float64]],
 ) -> BudgetVerdict:
     key = "mean_clearance_m" if measure == "mean" else "min_clearance_m"
     ranked = leaders(summary, budget, measure)
@@ -621,11 +776,12 @@ def _verdict(
         call = f"a lead ({interval})"
     else:
         call = f"a tie ({interval} covers 0)"
+    pick, room, room_lo, room_hi = _headroom(cfg, candidates, a, budget, measure)
     words = (f"at +{budget:g} % length, {first.method} ({first.label}, "
              f"{first.extra_length_pct:+.1f} %) keeps the most {what}, {getattr(first, key):.3f} m; "
              f"next {second.method} ({second.label}, {second.extra_length_pct:+.1f} %) "
              f"{getattr(second, key):.3f} m: {d:+.4f} m, {call}")  # fmt: skip
-    return BudgetVerdict(budget, measure, ranking, d, lo, hi, words)
+    return BudgetVerdict(budget, measure, ranking, d, lo, hi, words, pick, room, room_lo, room_hi)
 
 
 def _shipped_words(

@@ -163,7 +163,10 @@ def report_text(r: ParetoReport) -> str:
         "",
         "Verdict (the paired bootstrap is over the pairs):",
     ]
-    lines += [f"  {v.words}" for v in r.verdicts]
+    for v in r.verdicts:
+        lines.append(f"  {v.words}")
+        if v.headroom_words:
+            lines.append(f"    {v.headroom_words}")
     lines += ["", "Nav2 as shipped, against the path penalty at no more length:"]
     lines += [f"  {w}" for w in r.shipped] or ["  (no shipped default in the sweep)"]
     if r.closed_loop:
@@ -189,7 +192,7 @@ def report_json(r: ParetoReport) -> dict[str, Any]:
         return [dataclasses.asdict(i) for i in items]
 
     summary = [{**dataclasses.asdict(s), "method": s.method} for s in r.summary]
-    verdicts = [{**dataclasses.asdict(v), "significant": v.significant,
+    verdicts = [{**dataclasses.asdict(v), "significant": v.significant, "saturated": v.saturated,
                  "ranking": [dict(zip(("method", "variant", "clearance_m", "extra_length_pct"), x,
                                       strict=True)) for x in v.ranking]}
                 for v in r.verdicts]  # fmt: skip
