@@ -245,3 +245,37 @@ def test_controller_parameters_are_flags(capsys: pytest.CaptureFixture[str]) -> 
     code, _, err = run(capsys, "simulate", *OPEN_WORLD, "--controller", "adaptive",
                        "--adaptive-min-lookahead-m", "2")  # fmt: skip
     assert code == 2 and "--adaptive-min-lookahead-m (2.0) must be <= --adaptive-max" in err
+
+
+def test_replanning_in_the_loop_counts_replacements_and_keeps_a_valid_path(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    base = ["simulate", "scenario:u-trap", "--start", "2", "10", "--goal", "37", "10", "--json"]
+    code, out, _ = run(capsys, *base)
+    assert code == 0 and json.loads(out)["replanning"] is None  # plans once by default
+    runs = {}
+    for h in ("0", "0.05"):
+        code, out, _ = run(capsys, *base, "--replan-period", "1", "--replan-hysteresis", h)
+        assert code == 0
+        runs[h] = json.loads(out)
+    for h, data in runs.items():
+        rp = data["replanning"]
+        assert data["outcome"] == "reached" and data["contacts"] == 0
+        assert rp["period_s"] == 1.0 and rp["replan_hysteresis"] == float(h)
+        assert rp["replans"] == math.floor(data["time_s"] + 1e-9) - (data["time_s"] % 1 == 0)
+        assert rp["refused"] == 0 and rp["flips"] <= rp["replacements"]
+        assert rp["path_swaps"] == rp["replacements"]
+    # Without hysteresis every replan takes the new plan; with it, the robot on its path
+    # keeps it (a static map: the rest of the path is as cheap as any new one).
+    assert runs["0"]["replanning"]["replacements"] == runs["0"]["replanning"]["replans"] > 5
+    assert runs["0.05"]["replanning"]["replacements"] == 0
+    code, out, _ = run(capsys, *base[:-1], "--replan-period", "1")
+    assert "replanning every 1 s (hysteresis 0.05):" in out and "0 paths replaced" in out
+
+
+@pytest.mark.parametrize("value", ["-1", "nan", "x"])
+def test_a_bad_replan_period_exits_2(value: str, capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit) as exc:  # refused by argparse, which names the flag
+        main(["simulate", *OPEN_WORLD, "--replan-period", value])
+    err = capsys.readouterr().err
+    assert exc.value.code == 2 and "--replan-period" in err and "Traceback" not in err

@@ -16,6 +16,7 @@ from clearnav.grid import OccupancyGrid, navigation_map
 from clearnav.robot import RobotParams
 from clearnav.sim import (
     DiffDriveLimits,
+    Replanner,
     RobotState,
     SimOutcome,
     SimParams,
@@ -201,3 +202,52 @@ def test_runs_too_long_to_record_are_refused() -> None:
     with pytest.raises(ParameterError, match="exceeds the limit"):
         SimParams(dt_s=1e-6, max_time_s=120.0)
     SimParams(dt_s=0.05, max_time_s=0.05 * MAX_STEPS)  # exactly at the limit is fine
+
+
+def test_a_replanner_is_asked_every_period_and_its_paths_are_followed() -> None:
+    start = RobotState(x_m=1.0, y_m=2.0, yaw_rad=0.0, v_mps=0.5)
+    path = np.array([[1.0, 2.0], [2.5, 2.0]])
+    asked: list[float] = []
+
+    def never(state: RobotState, time_s: float) -> None:
+        asked.append(time_s)
+
+    plain = simulate(walled(), path, Scripted(0.5, 0.0), start)
+    kept = simulate(walled(), path, Scripted(0.5, 0.0), start,
+                    replanner=Replanner(never, period_s=0.5))  # fmt: skip
+    # A replanner that keeps the path changes nothing but the counts.
+    assert np.array_equal(kept.trace.x_m, plain.trace.x_m) and kept.outcome is plain.outcome
+    assert kept.replans == len(asked) == int(plain.time_s / 0.5 + 1e-9)
+    assert asked == pytest.approx([0.5 * (i + 1) for i in range(len(asked))])
+    assert kept.path_swaps == 0 and kept.swapped_paths == ()
+    # At 1 s the robot (x = 1.5 m) is given a path 0.2 m to its side: the controller
+    # is reset, the goal is the new path's end, and the cross-track error of every
+    # pose after the swap is to the new path.
+    side = np.array([[1.0, 2.2], [2.5, 2.2]])
+    controller = Scripted(0.5, 0.0)
+
+    def once(state: RobotState, time_s: float) -> np.ndarray | None:
+        return side if time_s == pytest.approx(1.0) else None
+
+    swapped = simulate(walled(), path, controller, start, replanner=Replanner(once, 0.5))
+    assert swapped.path_swaps == 1 and controller.resets == 2
+    ((t_swap, taken),) = swapped.swapped_paths
+    assert t_swap == pytest.approx(1.0) and np.array_equal(taken, side)
+    assert np.array_equal(swapped.trace.path_world_m, path)  # the trace keeps the plan
+    # Reached at the side path's end, 0.2 m off the line the robot drives on.
+    assert swapped.outcome is SimOutcome.REACHED
+    assert math.hypot(swapped.trace.x_m[-1] - 2.5, 0.2) < 0.25 < math.hypot(
+        swapped.trace.x_m[-2] - 2.5, 0.2)  # fmt: skip
+    assert swapped.cross_track_max_m == pytest.approx(0.2)
+    assert swapped.cross_track_mean_m > 0.1
+
+
+@pytest.mark.parametrize("period", [0.0, -1.0, math.nan, math.inf, True, "1"])
+def test_a_replanner_needs_a_positive_period_and_a_callable(period: object) -> None:
+    with pytest.raises(ParameterError, match="period_s"):
+        Replanner(lambda s, t: None, period)  # type: ignore[arg-type]
+    with pytest.raises(ParameterError, match="callable"):
+        Replanner(42, 1.0)  # type: ignore[arg-type]
+    with pytest.raises(ParameterError, match="Replanner"):
+        simulate(walled(), FAR_GOAL, Scripted(0.5, 0.0), RobotState(x_m=1.0, y_m=2.0, yaw_rad=0.0),
+                 replanner=lambda s, t: None)  # type: ignore[arg-type]  # fmt: skip

@@ -80,9 +80,15 @@ def add_schema_flags(
     *,
     title: str | None = None,
     skip: Iterable[str] = (),
+    group: Any = None,
 ) -> None:
-    """One flag per leaf field of ``classes`` (nested dataclasses flattened)."""
-    group = parser.add_argument_group(title) if title else parser
+    """One flag per leaf field of ``classes`` (nested dataclasses flattened).
+
+    The flags go into ``group`` (an argument group of ``parser``) when given, else
+    into a new group titled ``title``, else into the parser itself.
+    """
+    if group is None:
+        group = parser.add_argument_group(title) if title else parser
     skipped = set(skip)
     names: set[str] = getattr(parser, _KNOWN_KEY, set())
     for cls in classes:

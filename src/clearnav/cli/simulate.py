@@ -4,6 +4,11 @@ Flags and JSON keys are a contract: ``outcome``, ``time_s``, ``length_m``,
 ``contacts``, ``min_clearance_m``, ``mean_clearance_m``, ``cross_track_mean_m``,
 ``cross_track_max_m`` (and more). Exit code 0 when the goal is reached, 1 for any
 other outcome (no path, collided, timed out, stuck), 2 for bad input.
+
+``--replan-period S`` closes the loop over the planner too: every S seconds of
+simulated time the robot replans from its pose, and a
+:class:`~clearnav.planning.replan.PathKeeper` decides whether the controller gets
+the new path (the ``replanning`` key counts the replacements and the path flips).
 """
 
 from __future__ import annotations
@@ -44,9 +49,13 @@ from clearnav.cli.plan import (
     plan_from_args,
 )
 from clearnav.control import ControllerChoice, make_controller
+from clearnav.errors import ClearnavError
 from clearnav.grid.navmap import NavigationMap
+from clearnav.planning import GridPlanner, seeks_clearance, smooth_path
+from clearnav.planning.escape import escape_cell
+from clearnav.planning.replan import PathKeeper, ReplanParams
 from clearnav.robot import RobotParams, RobotState
-from clearnav.sim import SimParams, SimResult, simulate
+from clearnav.sim import Replanner, SimParams, SimResult, simulate
 
 
 def register(sub: Any) -> None:
@@ -72,6 +81,24 @@ def register(sub: Any) -> None:
     add_schema_flags(p, (RobotParams,), title="robot")
     add_schema_flags(p, (ControllerChoice,), title="controller")
     add_schema_flags(p, (SimParams,), title="simulation")
+
+    def period(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"expected a number of seconds, got {text!r}"
+            ) from None
+        if not (math.isfinite(value) and value >= 0.0):
+            raise argparse.ArgumentTypeError(f"must be a finite number >= 0 s, got {text!r}")
+        return value
+
+    replan = p.add_argument_group("replanning")
+    replan.add_argument("--replan-period", type=period, default=0.0, metavar="S",
+                        help="replan from the robot's pose every S seconds of simulated time and "
+                        "let the path keeper decide whether the controller gets the new path "
+                        "(default 0: plan once)")  # fmt: skip
+    add_schema_flags(p, (ReplanParams,), group=replan)
     add_controller_param_flags(p)
     add_zone_flags(p)
     add_params_file(p)
@@ -157,9 +184,13 @@ def run(args: argparse.Namespace) -> int:
             x_m, y_m = _start_point(args, path)
             start = RobotState(x_m=x_m, y_m=y_m, yaw_rad=_start_yaw(args, path))
             controller = make_controller(controller_name, world=nav, **controller_params)
+            loop = _ReplanLoop(planned, resolve(args, ReplanParams), args.replan_period)
             with stages.waiting(f"simulating ({controller_name})"):
-                result = simulate(nav, path, controller, start, robot=robot, params=sim_params)
+                result = simulate(nav, path, controller, start, robot=robot, params=sim_params,
+                                  replanner=loop.replanner)  # fmt: skip
     report = _report(controller_name, sim_params, planned, result)
+    if result is not None:
+        report["replanning"] = loop.report(result)
     if args.trajectory and result is not None:
         report["trajectory"] = _trajectory(result)
     if args.json:
@@ -169,6 +200,63 @@ def run(args: argparse.Namespace) -> int:
     if result is not None:
         _write_outputs(args, nav, result, controller_name)
     return EXIT_OK if report["outcome"] == "reached" else EXIT_NO_PATH
+
+
+class _ReplanLoop:
+    """Replanning in the simulated loop: a PathKeeper on the command's planner."""
+
+    def __init__(self, planned: PlanOutcome, params: ReplanParams, period_s: float) -> None:
+        self.planned = planned
+        self.period_s = period_s
+        self.params = params
+        self.refused = 0
+        self.escaped = 0
+        self.keeper: PathKeeper | None = None
+        if period_s > 0.0:
+            cfg = planned.config
+            self.keeper = PathKeeper(GridPlanner.from_params(planned.nav, cfg.search, cfg.penalty),
+                                     params)  # fmt: skip
+            self.keeper.update(planned.start, planned.goal, result=planned.result)
+
+    @property
+    def replanner(self) -> Replanner | None:
+        return None if self.keeper is None else Replanner(self.update, self.period_s)
+
+    def update(self, state: RobotState, time_s: float) -> np.ndarray | None:
+        """The new path to follow, or None to keep the current one."""
+        assert self.keeper is not None
+        nav, cfg = self.planned.nav, self.planned.config
+        cell = nav.grid.world_to_cell(state.x_m, state.y_m)
+        try:
+            # A robot that drifted into its clearance floor replans from the nearest
+            # cell it fits in, as the ROS planner does (within --escape-distance).
+            start = escape_cell(nav, cell, cfg.escape.escape_distance_m).cell
+            decision = self.keeper.update(start, self.planned.goal)
+        except ClearnavError:
+            # Nowhere to replan from (no safe cell near enough): follow on.
+            self.refused += 1
+            return None
+        self.escaped += int(start != cell)
+        if not decision.replaced or not decision.result.found:
+            return None
+        if cfg.smoothing.smooth == "none":
+            return decision.result.path_world_m
+        smoothed = smooth_path(decision.result, nav, cfg.smoothing,
+                               keep_min_clearance=seeks_clearance(cfg.search, cfg.penalty))  # fmt: skip
+        return smoothed.path_world_m
+
+    def report(self, result: SimResult) -> dict[str, Any] | None:
+        """The replanning figures of the run (None when it planned once)."""
+        k = self.keeper
+        if k is None:
+            return None
+        return {
+            "period_s": self.period_s, "replan_hysteresis": self.params.replan_hysteresis,
+            "replans": result.replans, "escaped": self.escaped, "refused": self.refused,
+            "replacements": k.replacements, "flips": k.flips, "optional_flips": k.optional_flips,
+            "path_swaps": result.path_swaps,
+            "mean_distance_m": float(np.mean(k.distances_m)) if k.distances_m else 0.0,
+        }  # fmt: skip
 
 
 def _report(
@@ -232,6 +320,16 @@ def _text(r: dict[str, Any]) -> str:
             f"  cross-track error: mean {r['cross_track_mean_m']:.3f} m, max "
             f"{r['cross_track_max_m']:.3f} m",
         ]
+    rp = r.get("replanning")
+    if rp is not None:
+        lines.append(
+            f"  replanning every {rp['period_s']:g} s (hysteresis {rp['replan_hysteresis']:g}): "
+            f"{rp['replans']} replans, {rp['replacements']} paths replaced, {rp['flips']} flips "
+            f"({rp['optional_flips']} optional)"
+            + (f", {rp['escaped']} from the nearest safe cell (the robot inside its floor)"
+               if rp["escaped"] else "")
+            + (f", {rp['refused']} refused (no safe cell near enough)" if rp["refused"] else "")
+        )  # fmt: skip
     caps = r.get("speed_caps")
     if caps is not None:
         kept = "kept" if caps["kept"] else f"exceeded by {caps['max_over_cap_m_s']:.3g} m/s"
@@ -273,7 +371,8 @@ def _write_outputs(
         title = f"{controller}: {result.outcome.value} in {result.time_s:.1f} s"
         if args.plot is not None:
             plot_run(nav, trace, args.plot, executed_clearance_m=result.clearance_m, title=title,
-                     speed_cap_m_s=result.speed_cap_m_s)  # fmt: skip
+                     speed_cap_m_s=result.speed_cap_m_s,
+                     replanned_paths_m=[q for _, q in result.swapped_paths])  # fmt: skip
         if args.animate is not None:
             animate_run(nav, trace, args.animate, title=title, speed=args.speed)
     if args.bag is not None:

@@ -15,7 +15,14 @@ from clearnav.robot import (
     wrap_angle,
 )
 from clearnav.sim.kinematics import DiffDriveLimits, step
-from clearnav.sim.run import SimOutcome, SimParams, SimResult, cross_track_errors, simulate
+from clearnav.sim.run import (
+    Replanner,
+    SimOutcome,
+    SimParams,
+    SimResult,
+    cross_track_errors,
+    simulate,
+)
 from clearnav.sim.trace import SimTrace
 
 __all__ = [
@@ -24,6 +31,7 @@ __all__ = [
     "ExactFootprint",
     "Footprint",
     "FootprintModel",
+    "Replanner",
     "RobotState",
     "SampledFootprint",
     "SimOutcome",

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from enum import Enum
 
@@ -125,6 +126,13 @@ class SimResult:
     speed_over_cap_m_s : float
         The largest amount by which the robot's speed exceeded the cap at its
         pose, m/s (0 when it never did: the simulator enforces the caps).
+    replans : int
+        Times the run asked its :class:`Replanner` for a path (0 without one).
+    path_swaps : int
+        Times the replanner gave a new path and the controller took it.
+    swapped_paths : tuple of (float, (M, 2) float64)
+        Each new path with the simulated time it was taken at, seconds; the
+        cross-track error of a pose is to the path followed at that pose.
     """
 
     outcome: SimOutcome
@@ -146,6 +154,9 @@ class SimResult:
         default_factory=lambda: np.empty(0, dtype=np.float64)
     )
     speed_over_cap_m_s: float = 0.0
+    replans: int = 0
+    path_swaps: int = 0
+    swapped_paths: tuple[tuple[float, NDArray[np.float64]], ...] = ()
 
     def summary(self) -> dict[str, float | int | str]:
         """The scalar figures as a plain dict (for tables and JSON), in field order."""
@@ -157,6 +168,32 @@ class SimResult:
             elif isinstance(value, int | float):
                 out[f.name] = value
         return out
+
+
+@dataclass(frozen=True)
+class Replanner:
+    """Closed-loop replanning: a path source the simulator asks every ``period_s``.
+
+    ``update(state, time_s)`` gets the robot's pose and the simulated time and
+    returns the path to follow from now on, or None to keep the current one
+    (e.g. a :class:`~clearnav.planning.replan.PathKeeper` decision, which is how
+    ``clearnav simulate --replan-period`` counts path flips). On a new path the
+    controller is reset and follows it; the goal is that path's last point.
+    """
+
+    update: Callable[[RobotState, float], ArrayLike | None]
+    period_s: float
+
+    def __post_init__(self) -> None:
+        if not callable(self.update):
+            raise ParameterError(f"update must be callable, got {self.update!r}")
+        period = self.period_s
+        if (
+            isinstance(period, bool)
+            or not isinstance(period, int | float)
+            or not (math.isfinite(period) and period > 0.0)
+        ):
+            raise ParameterError(f"period_s must be a finite number > 0 s, got {period!r}")
 
 
 def cross_track_errors(
@@ -262,6 +299,9 @@ class _Recorder:
     cmd_v: list[float] = dataclasses.field(default_factory=list)
     cmd_w: list[float] = dataclasses.field(default_factory=list)
     look: list[tuple[float, float]] = dataclasses.field(default_factory=list)
+    replans: int = 0
+    # (index of the first pose that follows it, the path) for each replanned path.
+    swaps: list[tuple[int, NDArray[np.float64]]] = dataclasses.field(default_factory=list)
 
     @classmethod
     def starting(cls, s: RobotState, clearance_m: float) -> _Recorder:
@@ -352,6 +392,7 @@ def simulate(
     *,
     robot: RobotParams | None = None,
     params: SimParams | None = None,
+    replanner: Replanner | None = None,
 ) -> SimResult:
     """Run ``controller`` along ``path_world_m`` from ``start`` until the run ends.
 
@@ -375,6 +416,10 @@ def simulate(
         default limits. Its radius must equal the navigation map's.
     params : SimParams, optional
         Step, budget, footprint model; defaults to ``SimParams()``.
+    replanner : Replanner, optional
+        Asked for a new path every ``replanner.period_s`` of simulated time (the
+        first time one period after the start); None follows ``path_world_m``
+        to the end.
 
     Returns
     -------
@@ -394,8 +439,10 @@ def simulate(
     p = SimParams() if params is None else params
     if not isinstance(p, SimParams):
         raise ParameterError(f"params must be a SimParams, got {p!r}")
+    if replanner is not None and not isinstance(replanner, Replanner):
+        raise ParameterError(f"replanner must be a Replanner, got {replanner!r}")
     nav, r = _robot_world(world, robot)
-    path = as_path(path_world_m)
+    path = planned = as_path(path_world_m)
     exact = ExactFootprint(nav, r.robot_radius_m)
     footprint: Footprint = (
         exact if p.footprint == "exact" else SampledFootprint(nav, r.robot_radius_m, p.rim_points)
@@ -415,7 +462,11 @@ def simulate(
     state = start
     controller.reset()
     k = 0
+    # Replans fall every ``every`` steps (a period shorter than a step: every step).
+    every = 0 if replanner is None else max(round(replanner.period_s / dt), 1)
     while True:
+        if every and k > 0 and k % every == 0:
+            path = _replan(replanner, state, k * dt, path, rec, controller)
         out = controller.compute(state, path)
         rec.look.append(out.lookahead_m if out.lookahead_m is not None else (math.nan, math.nan))
         reached = at_goal(state, path, tolerance)
@@ -428,7 +479,27 @@ def simulate(
         contact_run = contact_run + 1 if hit else 0
         k += 1
         rec.pose(state, exact.clearance_m(state.x_m, state.y_m), hit, cap)
-    return _result(outcome, rec, path, dt, r.robot_radius_m, goal_tolerance_m=tolerance)
+    return _result(outcome, rec, planned, dt, r.robot_radius_m, goal_tolerance_m=tolerance)
+
+
+def _replan(
+    replanner: Replanner | None,
+    state: RobotState,
+    time_s: float,
+    path: NDArray[np.float64],
+    rec: _Recorder,
+    controller: Controller,
+) -> NDArray[np.float64]:
+    """The path to follow after asking the replanner (the same one when it keeps it)."""
+    assert replanner is not None
+    rec.replans += 1
+    new = replanner.update(state, time_s)
+    if new is None:
+        return path
+    swapped = as_path(new)
+    rec.swaps.append((len(rec.xs) - 1, swapped))
+    controller.reset()
+    return swapped
 
 
 def _goal_tolerance(controller: Controller) -> float:
@@ -471,7 +542,12 @@ def _result(
     )
     clear = np.asarray(rec.clear, dtype=np.float64)
     clear.setflags(write=False)
-    xte = cross_track_errors(np.column_stack([x_arr, y_arr]), path)
+    points = np.column_stack([x_arr, y_arr])
+    # Each pose against the path it was following (the planned one until the first swap).
+    bounds = [0] + [k for k, _ in rec.swaps] + [n]
+    followed = [path] + [q for _, q in rec.swaps]
+    xte = np.concatenate([cross_track_errors(points[lo:hi], q)
+                          for lo, hi, q in zip(bounds[:-1], bounds[1:], followed, strict=True)])  # fmt: skip
     rising = int(np.count_nonzero(contact_arr[1:] & ~contact_arr[:-1])) + int(contact_arr[0])
     cap_arr = np.asarray(rec.caps, dtype=np.float64)
     cap_arr.setflags(write=False)
@@ -495,4 +571,7 @@ def _result(
         clearance_m=clear,
         speed_cap_m_s=cap_arr,
         speed_over_cap_m_s=max(float(over.max()), 0.0) if over.size else 0.0,
+        replans=rec.replans,
+        path_swaps=len(rec.swaps),
+        swapped_paths=tuple((k * dt, q) for k, q in rec.swaps),
     )

@@ -15,6 +15,7 @@ import math
 import os
 import shutil
 import subprocess
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -326,6 +327,7 @@ def plot_run(
     executed_clearance_m: NDArray[np.float64] | None = None,
     title: str = "",
     speed_cap_m_s: NDArray[np.float64] | None = None,
+    replanned_paths_m: Sequence[NDArray[np.float64]] = (),
 ) -> Path:
     """A static figure: planned vs executed path on the map, speed and clearance over time.
 
@@ -355,6 +357,9 @@ def plot_run(
         The speed zones' cap at each step, m/s, ``inf`` outside them
         (``SimResult.speed_cap_m_s``); drawn in the speed panel. The map's zones
         are drawn on the map in any case.
+    replanned_paths_m : sequence of (M, 2) float64 arrays
+        The paths a replanning run switched to (``SimResult.swapped_paths``),
+        drawn thin under the executed path, the last one solid.
 
     Returns
     -------
@@ -385,6 +390,12 @@ def plot_run(
     path = trace.path_world_m
     ax_map.plot(path[:, 0], path[:, 1], color="white", linestyle="--", linewidth=1.6,
                 label="planned", path_effects=_figures.PLAN_STROKE)  # fmt: skip
+    for i, q in enumerate(replanned_paths_m):
+        last = i == len(replanned_paths_m) - 1
+        label = f"replanned ({len(replanned_paths_m)}, the last solid)" if last else None
+        ax_map.plot(q[:, 0], q[:, 1], color="#56b4e9", linewidth=1.2 if last else 0.6,
+                    linestyle="-" if last else ":", alpha=1.0 if last else 0.6,
+                    label=label)  # fmt: skip
     ax_map.plot(trace.x_m, trace.y_m, color="#e69f00", linewidth=2.0, label="executed")
     hits = np.flatnonzero(trace.contact)
     if hits.size:
