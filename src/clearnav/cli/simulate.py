@@ -211,6 +211,8 @@ class _ReplanLoop:
         self.params = params
         self.refused = 0
         self.escaped = 0
+        # Each update's reason ("kept", "cheaper", "invalid", "left", ...), counted.
+        self.reasons: dict[str, int] = {}
         self.keeper: PathKeeper | None = None
         if period_s > 0.0:
             cfg = planned.config
@@ -237,6 +239,7 @@ class _ReplanLoop:
             self.refused += 1
             return None
         self.escaped += int(start != cell)
+        self.reasons[decision.reason] = self.reasons.get(decision.reason, 0) + 1
         if not decision.replaced or not decision.result.found:
             return None
         if cfg.smoothing.smooth == "none":
@@ -254,7 +257,9 @@ class _ReplanLoop:
             "period_s": self.period_s, "replan_hysteresis": self.params.replan_hysteresis,
             "replans": result.replans, "escaped": self.escaped, "refused": self.refused,
             "replacements": k.replacements, "flips": k.flips, "optional_flips": k.optional_flips,
-            "path_swaps": result.path_swaps,
+            "path_swaps": result.path_swaps, "reasons": dict(sorted(self.reasons.items())),
+            # Replacements the path forced (it broke under the robot, or the robot left it).
+            "forced": sum(n for r, n in self.reasons.items() if r in ("invalid", "left")),
             "mean_distance_m": float(np.mean(k.distances_m)) if k.distances_m else 0.0,
         }  # fmt: skip
 
@@ -324,8 +329,8 @@ def _text(r: dict[str, Any]) -> str:
     if rp is not None:
         lines.append(
             f"  replanning every {rp['period_s']:g} s (hysteresis {rp['replan_hysteresis']:g}): "
-            f"{rp['replans']} replans, {rp['replacements']} paths replaced, {rp['flips']} flips "
-            f"({rp['optional_flips']} optional)"
+            f"{rp['replans']} replans, {rp['replacements']} paths replaced ({rp['forced']} "
+            f"forced), {rp['flips']} flips ({rp['optional_flips']} optional)"
             + (f", {rp['escaped']} from the nearest safe cell (the robot inside its floor)"
                if rp["escaped"] else "")
             + (f", {rp['refused']} refused (no safe cell near enough)" if rp["refused"] else "")
