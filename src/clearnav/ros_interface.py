@@ -140,6 +140,8 @@ TOPICS: Mapping[str, Endpoint] = MappingProxyType(
             Endpoint("/clearance_map", "nav_msgs/msg/OccupancyGrid", MAP_QOS, MAP_FRAME),
             # A keep-out mask as Nav2's KeepoutFilter reads one: value 100 = keep-out.
             Endpoint("/keepout_zones", "nav_msgs/msg/OccupancyGrid", MAP_QOS, MAP_FRAME),
+            # A speed mask as Nav2's SpeedFilter reads one (the follower's caps).
+            Endpoint("/speed_zones", "nav_msgs/msg/OccupancyGrid", MAP_QOS, MAP_FRAME),
             Endpoint("/odom", "nav_msgs/msg/Odometry", DEFAULT_QOS, ODOM_FRAME),
             Endpoint("/cmd_vel", "geometry_msgs/msg/Twist", DEFAULT_QOS),
             Endpoint("/tf", "tf2_msgs/msg/TFMessage", TF_QOS),
@@ -209,7 +211,8 @@ class MapServerParams:
 
 @dataclass(frozen=True, kw_only=True)
 class ZoneParams:
-    """Zones from a file: the planner's keep-out (``/keepout_zones`` adds a mask), the follower's caps."""
+    """Zones from a file: the planner's keep-out (``/keepout_zones`` adds a mask), the follower's caps
+    (``/speed_zones`` adds a mask)."""
 
     zones_file: str = param(
         "", help="keep-out and speed zones in the map frame: a YAML zone layer, GeoJSON or a "
@@ -218,6 +221,11 @@ class ZoneParams:
     zones_filter_info: str = param(
         "", help="the CostmapFilterInfo of a mask zones_file (a costmap_filter_info_server "
         "parameter file); empty: a keep-out mask",
+    )  # fmt: skip
+    speed_zones_filter_info: str = param(
+        "", help="the CostmapFilterInfo of the follower's /speed_zones mask (a "
+        "costmap_filter_info_server parameter file, type 1 or 2); empty: type 1, the mask "
+        "value is the cap in percent of the top speed",
     )  # fmt: skip
 
     def __post_init__(self) -> None:
@@ -299,13 +307,13 @@ PLANNER = NodeInterface(
         # escapes its start by default, its goal only when asked (as the command line).
         ParamGroup(EscapeParams, defaults=(("escape_start", True),)),
         ParamGroup(ReplanParams),
-        ParamGroup(ZoneParams),
+        ParamGroup(ZoneParams, ("zones_file", "zones_filter_info")),
     ),
 )
 FOLLOWER = NodeInterface(
     "clearnav_follower",
     ("/cmd_vel",),
-    ("/vis_path", "/odom", "/map"),
+    ("/vis_path", "/odom", "/map", "/speed_zones"),
     (),
     (
         ParamGroup(ControllerChoice),

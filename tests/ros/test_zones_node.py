@@ -178,3 +178,76 @@ def test_the_follower_keeps_the_speed_zones_cap(
         for node in reversed(made):
             node.destroy_node()
         rclpy.try_shutdown(context=context)
+
+
+def test_the_follower_takes_a_speed_mask_on_speed_zones(
+    private_netns: dict[str, str], tmp_path: Path
+) -> None:
+    from geometry_msgs.msg import Twist
+    from nav_msgs.msg import Odometry as OdometryMsg
+
+    from clearnav.messages import odometry_msg, path_to_msg
+    from clearnav.ros.follower import Follower
+
+    # A 6 x 2 m mask at 0.1 m: value 20 (20 % of the 1 m/s top speed) over x < 2 m, 0
+    # (no cap) beyond. As a type 2 mask with multiplier 0.005 the same value is 0.1 m/s.
+    values = np.zeros((20, 60), dtype=np.int8)
+    values[:, :20] = 20
+    mask = grid_to_msg(TYPES, OccupancyGrid(np.zeros((20, 60), dtype=bool), resolution_m=0.1),
+                       frame_id="map")  # fmt: skip
+    mask.data = TYPES.int8_array(values.reshape(-1))
+    absolute = tmp_path / "speed_info.yaml"
+    absolute.write_text("costmap_filter_info_server:\n  ros__parameters:\n    type: 2\n"
+                        "    base: 0.0\n    multiplier: 0.005\n")  # fmt: skip
+    context = Context()
+    rclpy.init(context=context)
+    executor = SingleThreadedExecutor(context=context)
+    made: list[Any] = []
+    try:
+        probe = rclpy.create_node("speed_mask_probe", context=context)
+        follower = Follower(context=context, parameter_overrides=[
+            Parameter("controller", value="pure-pursuit")])  # fmt: skip
+        made += [probe, follower]
+        for node in made:
+            executor.add_node(node)
+        cmds: list[Any] = []
+        probe.create_subscription(Twist, "/cmd_vel", cmds.append, 100)
+        path_pub = probe.create_publisher(PathMsg, "/vis_path", topic_qos("/vis_path"))
+        odom_pub = probe.create_publisher(OdometryMsg, "/odom", 10)
+        mask_pub = probe.create_publisher(OccupancyGridMsg, "/speed_zones",
+                                          topic_qos("/speed_zones"))  # fmt: skip
+        assert spin_until(None, lambda: all(p.get_subscription_count() > 0
+                                            for p in (path_pub, odom_pub, mask_pub)), WAIT_S,
+                          executor=executor)  # fmt: skip
+        path = np.column_stack((np.linspace(0.5, 5.5, 51), np.full(51, 1.0)))
+        path_pub.publish(path_to_msg(TYPES, path, frame_id="map"))
+
+        def speed_at(x: float, want: Any) -> bool:
+            odom_pub.publish(odometry_msg(TYPES, x, 1.0, 0.0, 0.0, 0.0))
+            return bool(cmds) and bool(want(cmds[-1].linear.x))
+
+        # No mask yet: pure pursuit's own 0.5 m/s.
+        assert spin_until(None, lambda: speed_at(0.5, lambda v: v > 0.3), WAIT_S,
+                          executor=executor)  # fmt: skip
+        mask_pub.publish(mask)
+        assert spin_until(None, lambda: speed_at(0.5, lambda v: 0.0 < v <= 0.2 + 1e-9), WAIT_S,
+                          executor=executor), "the /speed_zones cap of 20 % was not kept"  # fmt: skip
+        assert spin_until(None, lambda: speed_at(3.0, lambda v: v > 0.3), WAIT_S,
+                          executor=executor), "the robot stayed slow outside the mask"  # fmt: skip
+        # Read through a type 2 filter info, the value 20 is 0.1 m/s (x 0.005 m/s).
+        follower.set_parameters([Parameter("speed_zones_filter_info", value=str(absolute))])
+        assert spin_until(None, lambda: speed_at(0.5, lambda v: 0.0 < v <= 0.1 + 1e-9), WAIT_S,
+                          executor=executor), "speed_zones_filter_info was not used"  # fmt: skip
+        # A malformed mask is refused and the previous caps stay.
+        bad = grid_to_msg(TYPES, OccupancyGrid(np.zeros((2, 2), dtype=bool), resolution_m=0.1),
+                          frame_id="map")  # fmt: skip
+        bad.data = TYPES.int8_array(np.array([5, 5, 5], dtype=np.int8))
+        mask_pub.publish(bad)
+        follower.set_parameters([Parameter("speed_zones_filter_info", value="")])
+        assert spin_until(None, lambda: speed_at(0.5, lambda v: 0.15 < v <= 0.2 + 1e-9), WAIT_S,
+                          executor=executor), "the refused mask replaced the caps"  # fmt: skip
+    finally:
+        executor.shutdown()
+        for node in reversed(made):
+            node.destroy_node()
+        rclpy.try_shutdown(context=context)

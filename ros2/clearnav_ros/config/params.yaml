@@ -181,6 +181,8 @@ clearnav_follower:
     zones_file: ''
     # the CostmapFilterInfo of a mask zones_file (a costmap_filter_info_server parameter file); empty: a keep-out mask; default: '' (none: required)
     zones_filter_info: ''
+    # the CostmapFilterInfo of the follower's /speed_zones mask (a costmap_filter_info_server parameter file, type 1 or 2); empty: type 1, the mask value is the cap in percent of the top speed; default: '' (none: required)
+    speed_zones_filter_info: ''
 
 clearnav_odometry:
   ros__parameters:

@@ -9,7 +9,8 @@
   :func:`write_npy_map`.
 * The paper's scenarios: :func:`get_scenario`, :func:`scenario_names`.
 * Keep-out and speed zones (YAML, GeoJSON, Nav2 costmap-filter masks):
-  :func:`load_zones`, :func:`read_costmap_filter`, :func:`read_filter_info`.
+  :func:`load_zones`, :func:`read_costmap_filter`, :func:`read_filter_info`,
+  :func:`filter_mask_zones`.
 
 Only :mod:`clearnav.maps.rosmap` flips image rows (image row 0 is the top of the
 map, cell row ``y = 0`` the bottom); MovingAI files and ``.npy`` arrays are read as
@@ -46,6 +47,7 @@ from clearnav.maps.scenarios import (
 from clearnav.maps.zones import (
     FILTER_TYPES,
     CostmapFilterInfo,
+    filter_mask_zones,
     load_zones,
     read_costmap_filter,
     read_filter_info,
@@ -62,6 +64,7 @@ __all__ = [
     "Scenario",
     "ScenarioEntry",
     "decode_image_values",
+    "filter_mask_zones",
     "find_map_for_scen",
     "get_scenario",
     "load_map",

@@ -59,6 +59,7 @@ from clearnav.maps.rosmap import read_rosmap_values
 __all__ = [
     "FILTER_TYPES",
     "CostmapFilterInfo",
+    "filter_mask_zones",
     "load_zones",
     "read_costmap_filter",
     "read_filter_info",
@@ -455,28 +456,69 @@ def read_costmap_filter(
             f"{path}: key 'origin' must have yaw 0 (Nav2's costmaps do not rotate masks), "
             f"got {meta.origin_yaw_rad!r}"
         )
+    return filter_mask_zones(values, info, resolution_m=meta.resolution_m,
+                             origin_x_m=meta.origin_x_m, origin_y_m=meta.origin_y_m,
+                             name=path.stem)  # fmt: skip
+
+
+def filter_mask_zones(
+    values: NDArray[np.int8],
+    info: CostmapFilterInfo | None = None,
+    *,
+    resolution_m: float,
+    origin_x_m: float,
+    origin_y_m: float,
+    name: str = "",
+) -> Zones:
+    """A costmap-filter mask's values as zones, as Nav2's KeepoutFilter and SpeedFilter read them.
+
+    Parameters
+    ----------
+    values : (H, W) int8 array
+        The mask, ``[y, x]``, row y = 0 at ``origin_y_m``: nav_msgs values -1..100
+        (from an image, :func:`~clearnav.maps.read_rosmap_values`, or a message,
+        :func:`~clearnav.messages.msg_to_mask_values`).
+    info : CostmapFilterInfo, optional
+        The filter's type, base and multiplier; default keep-out (type 0).
+    resolution_m, origin_x_m, origin_y_m : float
+        Where the mask lies in the map frame.
+    name : str
+        The zones' name.
+
+    Returns
+    -------
+    Zones
+        One :class:`~clearnav.grid.zones.ZoneMask`: keep-out where the value is 100
+        (type 0), or per-cell caps from ``base + multiplier · value`` (types 1
+        and 2; a value below 1, or a limit at or below 0 or above 100 %, caps
+        nothing).
+
+    Examples
+    --------
+    >>> v = np.array([[0, 50, 100]], dtype=np.int8)
+    >>> z = filter_mask_zones(v, CostmapFilterInfo(type=1), resolution_m=1.0, origin_x_m=0.0,
+    ...                       origin_y_m=0.0)
+    >>> z.masks[0].speed_cap_percent.tolist()
+    [[inf, 50.0, 100.0]]
+    """
+    info = CostmapFilterInfo() if info is None else info
     shape = values.shape
     no_caps = np.full(shape, np.inf)
     if info.type == KEEPOUT_FILTER:
-        mask = ZoneMask(
-            keepout=values == _OCC_OCCUPIED,
-            resolution_m=meta.resolution_m,
-            origin_x_m=meta.origin_x_m,
-            origin_y_m=meta.origin_y_m,
-            name=path.stem,
-        )
+        mask = ZoneMask(keepout=values == _OCC_OCCUPIED, resolution_m=resolution_m,
+                        origin_x_m=origin_x_m, origin_y_m=origin_y_m, name=name)  # fmt: skip
     else:
         caps, percent = _speed_caps(values, info)
         mask = ZoneMask(
             keepout=np.zeros(shape, dtype=bool),
             speed_cap_m_s=no_caps if percent else caps,
             speed_cap_percent=caps if percent else no_caps,
-            resolution_m=meta.resolution_m,
-            origin_x_m=meta.origin_x_m,
-            origin_y_m=meta.origin_y_m,
-            name=path.stem,
+            resolution_m=resolution_m,
+            origin_x_m=origin_x_m,
+            origin_y_m=origin_y_m,
+            name=name,
         )
-    return Zones(masks=(mask,), name=path.stem)
+    return Zones(masks=(mask,), name=name)
 
 
 def load_zones(

@@ -46,6 +46,7 @@ from clearnav.messages._grid import (
     grid_values,
     msg_to_grid,
     msg_to_keepout_zones,
+    msg_to_mask_values,
 )
 from clearnav.messages._path import msg_to_path, path_to_msg, path_yaws
 from clearnav.messages._types import MessageTypes, rclpy_types, rosbags_types
@@ -62,6 +63,7 @@ __all__ = [
     "joint_state_msg",
     "msg_to_grid",
     "msg_to_keepout_zones",
+    "msg_to_mask_values",
     "msg_to_path",
     "msg_to_twist",
     "ns_to_stamp",

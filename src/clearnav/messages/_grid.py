@@ -157,6 +157,34 @@ def msg_to_grid(
         ``occupied_threshold`` is not an integer in 1..100.
     """
     threshold = _threshold(occupied_threshold)
+    cells, resolution, ox, oy = msg_to_mask_values(msg)
+    return OccupancyGrid(
+        cells >= threshold,
+        resolution_m=resolution,
+        origin_x_m=ox,
+        origin_y_m=oy,
+        unknown=cells == -1,
+        name=name,
+    )
+
+
+def msg_to_mask_values(msg: Any) -> tuple[NDArray[np.int8], float, float, float]:
+    """A ``nav_msgs/OccupancyGrid``'s values as they are, checked, with where they lie.
+
+    For masks whose values mean more than occupied or free (Nav2's speed filter
+    masks, :func:`~clearnav.maps.filter_mask_zones`).
+
+    Returns
+    -------
+    (values, resolution_m, origin_x_m, origin_y_m)
+        ``values`` is (H, W) int8 ``[y, x]`` in -1..100, row y = 0 first; the rest
+        as :func:`msg_to_grid` reads them.
+
+    Raises
+    ------
+    MapFormatError
+        As :func:`msg_to_grid`.
+    """
     info = msg.info
     resolution = _resolution(info.resolution)
     width, height = _size_field("info.width", info.width), _size_field("info.height", info.height)
@@ -178,15 +206,7 @@ def msg_to_grid(
             f"data values must lie in -1..100 (nav_msgs/OccupancyGrid), got data[{k}] = {bad} "
             f"(cell x={k % width}, y={k // width})"
         )
-    cells = values.reshape(height, width)
-    return OccupancyGrid(
-        cells >= threshold,
-        resolution_m=resolution,
-        origin_x_m=ox,
-        origin_y_m=oy,
-        unknown=cells == -1,
-        name=name,
-    )
+    return values.reshape(height, width), resolution, ox, oy
 
 
 def msg_to_keepout_zones(msg: Any, *, name: str = "/keepout_zones") -> Zones:

@@ -16,7 +16,12 @@ Speed zones from the ``zones_file`` parameter (:func:`~clearnav.maps.load_zones`
 position (:class:`~clearnav.control.speed_zones.ZoneSpeedLimit`, the limiter the
 simulator applies too): linear speed and yaw rate are scaled together, so the arc
 is kept. A percent cap is a share of the base's default top speed, 1 m/s. A file
-that cannot be read stops the follower with the reason in the log.
+that cannot be read stops the follower with the reason in the log. The latest
+``/speed_zones`` (a ``nav_msgs/OccupancyGrid`` speed mask, as Nav2's SpeedFilter
+reads one: by default the value is the cap in percent, 1..100; the
+``speed_zones_filter_info`` parameter names a CostmapFilterInfo file for another
+type, base or multiplier) adds its caps to the file's; a malformed mask is
+refused in the log and the previous one stays.
 Poses on /odom are taken as map poses (map→odom is the identity in clearnav's
 simulator).
 """
@@ -40,14 +45,29 @@ from clearnav.control.speed_zones import ZoneSpeedLimit
 from clearnav.errors import ClearnavError
 from clearnav.grid.navmap import ClearanceParams, NavigationMap, navigation_map
 from clearnav.grid.occupancy import OccupancyGrid
-from clearnav.maps.zones import load_zones
-from clearnav.messages import msg_to_grid, msg_to_path, msg_to_twist, pose_to_xy_yaw, twist_msg
+from clearnav.grid.zones import Zones
+from clearnav.maps.zones import (
+    KEEPOUT_FILTER,
+    SPEED_FILTER_PERCENT,
+    CostmapFilterInfo,
+    filter_mask_zones,
+    load_zones,
+    read_filter_info,
+)
+from clearnav.messages import (
+    msg_to_grid,
+    msg_to_mask_values,
+    msg_to_path,
+    msg_to_twist,
+    pose_to_xy_yaw,
+    twist_msg,
+)
 from clearnav.robot.params import DiffDriveLimits, RobotParams
 from clearnav.robot.state import RobotState
 from clearnav.ros._node import message_types, run_node
 from clearnav.ros.params import NodeParameters
 from clearnav.ros.qos import topic_qos
-from clearnav.ros_interface import FOLLOWER, FollowerParams, ZoneParams
+from clearnav.ros_interface import FOLLOWER, MAP_FRAME, FollowerParams, ZoneParams
 
 __all__ = ["Follower", "main"]
 
@@ -61,6 +81,8 @@ class Follower(Node):
         self._params = NodeParameters(self, FOLLOWER, on_change=self._params_changed)
         self._controller: Controller | None = None
         self._limit: ZoneSpeedLimit | None = None  # read from zones_file on first use
+        # The latest /speed_zones: its values and where they lie (msg_to_mask_values).
+        self._speed_mask: tuple[NDArray[np.int8], float, float, float] | None = None
         self._grid: OccupancyGrid | None = None
         self._path: NDArray[np.float64] | None = None
         self._state: RobotState | None = None
@@ -71,6 +93,8 @@ class Follower(Node):
         self.create_subscription(Path, "/vis_path", self._on_path, topic_qos("/vis_path"))
         self.create_subscription(Odometry, "/odom", self._on_odom, topic_qos("/odom"))
         self.create_subscription(OccupancyGridMsg, "/map", self._on_map, topic_qos("/map"))
+        self.create_subscription(OccupancyGridMsg, "/speed_zones", self._on_speed_zones,
+                                 topic_qos("/speed_zones"))  # fmt: skip
         rate = self._params.get(FollowerParams).rate_hz
         self._timer = self.create_timer(1.0 / rate, self._step)
 
@@ -104,6 +128,37 @@ class Follower(Node):
         if self._params.get(ControllerChoice).controller == "regulated":
             self._controller = None
 
+    def _on_speed_zones(self, msg: Any) -> None:
+        frame = getattr(getattr(msg, "header", None), "frame_id", MAP_FRAME) or MAP_FRAME
+        try:
+            if frame != MAP_FRAME:
+                raise ClearnavError(f"the mask is in frame {frame!r}, not {MAP_FRAME!r}")
+            mask = msg_to_mask_values(msg)
+        except ClearnavError as exc:
+            self.get_logger().error(f"refused /speed_zones: {exc} (the previous caps stay)")
+            return
+        # Kept as values: the caps follow speed_zones_filter_info as it is when they are used.
+        self._speed_mask = mask
+        self._limit = None
+        self.get_logger().info(f"/speed_zones: {int((mask[0] >= 1).sum())} cells with a value")
+
+    def _mask_zones(self) -> Zones | None:
+        """The latest /speed_zones as zones, read through speed_zones_filter_info."""
+        if self._speed_mask is None:
+            return None
+        path = self._params.get(ZoneParams).speed_zones_filter_info
+        info = read_filter_info(path) if path else CostmapFilterInfo(type=SPEED_FILTER_PERCENT)
+        if info.type == KEEPOUT_FILTER:
+            raise ClearnavError(
+                f"speed_zones_filter_info {path!r} is a keep-out filter (type 0); /speed_zones "
+                "takes a speed mask (type 1 or 2); keep-out masks go to the planner's "
+                "/keepout_zones"
+            )
+        values, resolution, ox, oy = self._speed_mask
+        zones = filter_mask_zones(values, info, resolution_m=resolution, origin_x_m=ox,
+                                  origin_y_m=oy, name="/speed_zones")  # fmt: skip
+        return zones if zones.masks[0].has_speed_caps else None
+
     def _params_changed(self, names: set[str]) -> None:
         self._controller = None
         self._limit = None
@@ -132,12 +187,15 @@ class Follower(Node):
         return self._controller
 
     def speed_limit(self) -> ZoneSpeedLimit:
-        """The speed zones of ``zones_file`` (read once; ClearnavError if it cannot be)."""
+        """The caps of ``zones_file`` and ``/speed_zones`` (ClearnavError if they cannot be read)."""
         if self._limit is None:
             p = self._params.get(ZoneParams)
             zones = None
             if p.zones_file:
                 zones = load_zones(p.zones_file, filter_info=p.zones_filter_info or None)
+            mask = self._mask_zones()
+            if mask is not None:
+                zones = mask if zones is None else zones.merged(mask)
             self._limit = ZoneSpeedLimit(zones, DiffDriveLimits().max_speed_mps)
         return self._limit
 
@@ -166,7 +224,7 @@ class Follower(Node):
         try:
             command = self.speed_limit().limit(out.command, self._state.x_m, self._state.y_m)
         except ClearnavError as exc:
-            self._stop(f"zones_file: {exc}")
+            self._stop(f"speed zones: {exc}")
             return
         self._stopped_for = None
         self._cmd_pub.publish(twist_msg(self._types, command.v_mps, command.omega_radps))
