@@ -129,11 +129,11 @@ def test_best_pick_spends_the_budget_where_it_buys_most_and_refuses_bad_input() 
 
 def test_the_sweep_has_every_knob_and_marks_nav2_defaults() -> None:
     variants = default_variants()
-    assert variants[0].family == "astar" and len(variants) == 1 + 10 + 10 + 80 + 126 + 12 + 12
+    assert variants[0].family == "astar" and len(variants) == 1 + 10 + 10 + 80 + 189 + 12 + 12
     bands = [v.penalty for v in variants if v.family == "band"]
     assert {(b.preferred_clearance, b.weight, b.penalty_exponent) for b in bands if b} == {
-        (pref, lam, p) for pref in (0.4, 0.6, 0.8, 1.2, 2.0, 3.0)
-        for lam in (2.0, 4.0, 8.0, 16.0, 32.0, 64.0, 128.0)
+        (pref, lam, p) for pref in (0.4, 0.6, 0.8, 1.2, 2.0, 3.0, 4.5)
+        for lam in (0.5, 1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 64.0, 128.0)
         for p in (1.0, 2.0, 4.0)
     }  # fmt: skip
     shipped = {v.shipped for v in variants if v.shipped}

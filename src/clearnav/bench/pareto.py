@@ -94,10 +94,13 @@ SHIPPED = {
     (0.7, 3.0, 2.0): "nav2_params.yaml (0.7 m, 3; Smac 2D 2)",
 }
 # The band: the preferred clearance P (from just above the 0.3 m floor of a 0.2 m
-# robot to the 2-3 m the widest inflation radii reach), its weight λ at the floor and
-# the shape p.
-BAND_PREFERRED_M = (0.4, 0.6, 0.8, 1.2, 2.0, 3.0)
-BAND_LAMBDAS = (2.0, 4.0, 8.0, 16.0, 32.0, 64.0, 128.0)
+# robot to beyond the 2-3 m the widest inflation radii reach), its weight λ at the
+# floor and the shape p. A wide P with a weak λ is what spends a small budget best
+# in large rooms: the best pick of the paths (each verdict's headroom) showed the
+# sweep cut short at P = 3 m, λ = 2 on collection1 at +2 % (P = 4.5 m, λ = 1 there:
+# +50 mm of mean clearance over the path penalty, where the band had tied it).
+BAND_PREFERRED_M = (0.4, 0.6, 0.8, 1.2, 2.0, 3.0, 4.5)
+BAND_LAMBDAS = (0.5, 1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 64.0, 128.0)
 BAND_EXPONENTS = (1.0, 2.0, 4.0)
 # Width-aware centring: its weight λ at the robot's floor and the shape p.
 CENTRE_LAMBDAS = (1.0, 4.0, 16.0, 64.0)
@@ -143,7 +146,7 @@ class Variant:
 
 
 def default_variants() -> tuple[Variant, ...]:
-    """A*, both λ sweeps and the grids of inflation (5×4×4), band (6×7×3), centring (4×3), Voronoi (2×2×3).
+    """A*, both λ sweeps and the grids of inflation (5×4×4), band (7×9×3), centring (4×3), Voronoi (2×2×3).
 
     Nav2's defaults are marked. A band whose preferred clearance does not exceed
     a map's floor is left out on that map (:func:`run_pareto`).
@@ -151,8 +154,8 @@ def default_variants() -> tuple[Variant, ...]:
     Returns
     -------
     tuple of Variant
-        251 variants: A*, 10 path-penalty λ, 10 priority λ, 80 inflation settings,
-        126 bands, 12 centrings, 12 Voronoi fields.
+        314 variants: A*, 10 path-penalty λ, 10 priority λ, 80 inflation settings,
+        189 bands, 12 centrings, 12 Voronoi fields.
     """
     out = [Variant("astar", "", SearchParams(planner="astar"), None)]
     clr = SearchParams(planner="clearance-astar")
@@ -517,7 +520,7 @@ def run_pareto(
         The map.
     config : ParetoConfig, optional
         The sweep; default :class:`ParetoConfig` (40 pairs 3 m apart, robot 0.2 m,
-        251 variants × 3 smoothings, budgets +2/+5/+10 %, 5 closed-loop pairs).
+        314 variants × 3 smoothings, budgets +2/+5/+10 %, 5 closed-loop pairs).
     progress : callable, optional
         ``progress(done, total)`` after each pair's planning, again after its
         smoothing, then once per closed-loop pair.
