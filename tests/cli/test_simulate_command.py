@@ -273,6 +273,11 @@ def test_replanning_in_the_loop_counts_replacements_and_keeps_a_valid_path(
     assert "replanning every 1 s (hysteresis 0.05):" in out and "0 paths replaced" in out
 
 
+def test_replanning_refuses_the_papers_planner(capsys: pytest.CaptureFixture[str]) -> None:
+    code, _, err = run(capsys, "simulate", *OPEN_WORLD, "--replan-period", "1", "--compat", "seed")
+    assert code == 2 and "--replan-period cannot be used with --compat seed" in err
+
+
 @pytest.mark.parametrize("value", ["-1", "nan", "x"])
 def test_a_bad_replan_period_exits_2(value: str, capsys: pytest.CaptureFixture[str]) -> None:
     with pytest.raises(SystemExit) as exc:  # refused by argparse, which names the flag

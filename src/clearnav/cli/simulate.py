@@ -216,6 +216,9 @@ class _ReplanLoop:
         self.keeper: PathKeeper | None = None
         if period_s > 0.0:
             cfg = planned.config
+            if cfg.search.compat is not None:
+                raise UsageError(f"--replan-period cannot be used with --compat {cfg.search.compat}: "
+                                 "the paper's planner plans once")  # fmt: skip
             self.keeper = PathKeeper(GridPlanner.from_params(planned.nav, cfg.search, cfg.penalty),
                                      params)  # fmt: skip
             self.keeper.update(planned.start, planned.goal, result=planned.result)
