@@ -174,6 +174,12 @@ def msg_to_mask_values(msg: Any) -> tuple[NDArray[np.int8], float, float, float]
     For masks whose values mean more than occupied or free (Nav2's speed filter
     masks, :func:`~clearnav.maps.filter_mask_zones`).
 
+    Parameters
+    ----------
+    msg : OccupancyGrid message
+        From rclpy, rosbags or anything with the same fields (as for
+        :func:`msg_to_grid`).
+
     Returns
     -------
     (values, resolution_m, origin_x_m, origin_y_m)

@@ -35,6 +35,7 @@ from clearnav.errors import ClearnavError, MemoryLimitError
 from clearnav.grid.zones import Zones
 from clearnav.maps.zones import load_zones
 from clearnav.planning.cache import PlannerCache
+from clearnav.planning.replan import ReplanParams
 from clearnav.robot import RobotState
 from clearnav.sim import SimParams, SimResult, simulate
 from clearnav.web._errors import WebError
@@ -221,13 +222,22 @@ def _simulate(q: Query) -> tuple[dict[str, Any], SimResult | None, PlanOutcome]:
         yaw = simulate_cmd._start_yaw(args, path)
         start = RobotState(x_m=x_m, y_m=y_m, yaw_rad=yaw)
         controller = _answer(lambda: make_controller(name, world=planned.nav, **controller_params))
+        loop = _answer(lambda: simulate_cmd._ReplanLoop(
+            planned, resolve(args, ReplanParams), args.replan_period))  # fmt: skip
         result = _answer(
             lambda: simulate(
-                planned.nav, path, controller, start, robot=planned.config.robot, params=sim_params
+                planned.nav,
+                path,
+                controller,
+                start,
+                robot=planned.config.robot,
+                params=sim_params,
+                replanner=loop.replanner,
             )
         )
     report = simulate_cmd._report(name, sim_params, planned, result)
     if result is not None:
+        report["replanning"] = loop.report(result)
         report["trajectory"] = simulate_cmd._trajectory(result)
     return report, result, planned
 
