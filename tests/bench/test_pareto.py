@@ -246,3 +246,34 @@ def test_bad_flags_are_refused(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["bench", "pareto", "scenario:doorway", "--pairs", "0"]) == 2
     assert "--pairs must be" in capsys.readouterr().err
     assert main(["bench", "pareto", "no-such-map.yaml"]) == 2
+
+
+def test_zones_are_kept_out_of_every_pair_and_path(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from clearnav.grid import KeepoutZone, Zones
+
+    # Keep-out over the left room (x < 1.2 m): every pair is drawn in the rest, and the
+    # paths, whose clearance is to the zone's edge as to a wall, stay out of it too.
+    zones = Zones(keepout=(KeepoutZone([[0.0, 0.0], [1.2, 0.0], [1.2, 3.0], [0.0, 3.0]]),))
+    variants = default_variants()
+    small = {**SMALL, "closed_loop_pairs": 0}
+    cfg = ParetoConfig(variants=variants[:1] + variants[1:21:5], **small)  # type: ignore[arg-type]
+    plain = run_pareto(_rooms(), cfg)
+    kept = run_pareto(_rooms(), replace(cfg, zones=zones))
+    res = 0.05
+    assert any(min(p.start[0], p.goal[0]) * res < 1.2 for p in plain.pairs)
+    for p in kept.pairs:
+        assert min(p.start[0], p.goal[0]) * res > 1.2 + 0.3  # the floor around the zone
+    assert all(r.min_clearance_m >= kept.floor_m - 1e-9 for r in kept.records if r.found)
+    # The commands take --zones for one map, and say why not for several.
+    layer = tmp_path / "hall.yaml"
+    layer.write_text("keepout:\n  - name: hall\n    polygon: [[4, 4], [8, 4], [8, 8], [4, 8]]\n")
+    for cmd in (["pareto", "--smooth", "none", "--closed-loop-pairs", "0"], ["replan"]):
+        code = main(["bench", *cmd, "scenario:open-world", "--pairs", "2", "--zones", str(layer),
+                     "--json", "--quiet"])  # fmt: skip
+        assert code == 0
+        assert [z["name"] for z in json.loads(capsys.readouterr().out)["zones"]] == ["hall"]
+        code = main(["bench", *cmd, "scenario:open-world", "scenario:u-trap", "--zones",
+                     str(layer)])  # fmt: skip
+        assert code == 2 and "give one MAP with them, got 2 maps" in capsys.readouterr().err

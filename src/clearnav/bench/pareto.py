@@ -48,6 +48,7 @@ from clearnav.errors import CellBlockedError, ParameterError
 from clearnav.grid.continuous import ClearanceField
 from clearnav.grid.navmap import ClearanceParams, NavigationMap
 from clearnav.grid.occupancy import OccupancyGrid
+from clearnav.grid.zones import Zones
 from clearnav.planning import (
     GridPlanner,
     PathShape,
@@ -208,6 +209,9 @@ class ParetoConfig:
     # Mean clearance and Safe% sample every cell of arc (None: one cell): on the shared
     # maps the means move by at most 1.3 mm against quarter-cell samples, at 1/4 the cost.
     sample_spacing_m: float | None = None
+    # Keep-out and speed zones in the map's frame: keep-out is blocked for every method
+    # (and for the pairs), speed caps bind in the closed loop.
+    zones: Zones | None = None
 
     def __post_init__(self) -> None:
         if not self.variants or self.variants[0].family != "astar":
@@ -545,7 +549,8 @@ def run_pareto(
     cfg = ParetoConfig() if config is None else config
     t0 = time.perf_counter()
     warm_up()
-    nav = NavigationMap.build(grid, cfg.clearance, robot_radius_m=cfg.robot_radius_m)
+    nav = NavigationMap.build(grid, cfg.clearance, robot_radius_m=cfg.robot_radius_m,
+                              zones=cfg.zones)  # fmt: skip
     # A band rises from its preferred clearance down to the floor: one at or below
     # this map's floor has nothing to rise over.
     floor_m = nav.min_clearance_cells * grid.resolution_m

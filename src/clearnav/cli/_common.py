@@ -313,6 +313,16 @@ def zones_of(args: Any) -> Zones | None:
     return zones
 
 
+def single_map_zones(args: Any) -> Zones | None:
+    """``--zones`` of a command that takes several maps: they lie in one map's frame, so one MAP."""
+    zones = zones_of(args)
+    if zones is not None and len(args.maps) != 1:
+        raise UsageError(
+            f"--zones lie in one map's frame: give one MAP with them, got {len(args.maps)} maps"
+        )
+    return zones
+
+
 def zones_json(zones: Zones | None) -> list[dict[str, Any]]:
     """The zones used, one entry each: name, kind, caps and a polygon's rings (``[]`` for none).
 

@@ -29,9 +29,12 @@ from clearnav.cli._common import (
     UsageError,
     add_map_flags,
     add_quiet_flag,
+    add_zone_flags,
     load_named_map,
     plot_dir,
     print_json,
+    single_map_zones,
+    zones_json,
 )
 from clearnav.cli._flags import add_schema_flags, mark_parser, resolve
 from clearnav.cli.plan import LIMIT_NAMES
@@ -79,6 +82,7 @@ def register(sub: Any) -> None:
     p.add_argument("--json", action="store_true", help='print {"maps": [...]}')
     p.add_argument("--plot", type=Path, default=None, metavar="DIR",
                    help="write one fronts figure per map, pareto-NAME.png")  # fmt: skip
+    add_zone_flags(p)
     add_quiet_flag(p)
     mark_parser(p)
     p.set_defaults(run=run)
@@ -107,6 +111,7 @@ def config_from_args(args: argparse.Namespace) -> ParetoConfig:
             clearance=resolve(args, ClearanceParams), metrics=resolve(args, MetricsParams),
             smoothing=smoothing,
             bootstrap=args.bootstrap, closed_loop_pairs=args.closed_loop_pairs,
+            zones=single_map_zones(args),
         )  # fmt: skip
     except ParameterError as exc:
         raise UsageError(str(exc)) from None
@@ -234,7 +239,8 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print_json({"maps": [report_json(r) for r in reports],
                     "wall_s": time.perf_counter() - t0,
-                    "variants": len(default_variants())})  # fmt: skip
+                    "variants": len(default_variants()),
+                    "zones": zones_json(config.zones)})  # fmt: skip
     else:
         print("\n\n".join(report_text(r) for r in reports))
         print(f"\nwall time {time.perf_counter() - t0:.1f} s")

@@ -25,8 +25,11 @@ from clearnav.cli._common import (
     UsageError,
     add_map_flags,
     add_quiet_flag,
+    add_zone_flags,
     load_named_map,
     print_json,
+    single_map_zones,
+    zones_json,
 )
 from clearnav.cli._flags import add_schema_flags, mark_parser, resolve
 from clearnav.cli.plan import LIMIT_NAMES
@@ -72,6 +75,7 @@ def register(sub: Any) -> None:
     add_schema_flags(p, (RobotParams,), title="robot", skip=LIMIT_NAMES)
     add_schema_flags(p, (ClearanceParams,), title="clearance model", skip=("d_min",))
     p.add_argument("--json", action="store_true", help='print {"maps": [...]}')
+    add_zone_flags(p)
     add_quiet_flag(p)
     mark_parser(p)
     p.set_defaults(run=run)
@@ -141,8 +145,10 @@ def run(args: argparse.Namespace) -> int:
     robot = resolve(args, RobotParams)
     clearance = resolve(args, ClearanceParams)
     # A bad map fails before any work.
+    zones = single_map_zones(args)
     navs = [navigation_map(load_named_map(str(spec), args), clearance,
-                           robot_radius_m=robot.robot_radius_m) for spec in args.maps]  # fmt: skip
+                           robot_radius_m=robot.robot_radius_m, zones=zones)
+            for spec in args.maps]  # fmt: skip
     t0 = time.perf_counter()
     reports = []
     for nav in navs:
@@ -150,7 +156,8 @@ def run(args: argparse.Namespace) -> int:
             reports.append(run_replan_bench(nav, config, map_name=nav.grid.name,
                                             progress=progress))  # fmt: skip
     if args.json:
-        print_json({"maps": [report_json(r) for r in reports], "wall_s": time.perf_counter() - t0})
+        print_json({"maps": [report_json(r) for r in reports], "wall_s": time.perf_counter() - t0,
+                    "zones": zones_json(zones)})  # fmt: skip
     else:
         print("\n\n".join(report_text(r) for r in reports))
         print(f"\nwall time {time.perf_counter() - t0:.1f} s")
