@@ -8,14 +8,18 @@ import signal
 import time
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
-from typing import Any
+from typing import Any, TypeVar
 
 import rclpy
 from rclpy.executors import Executor, ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 
+from clearnav.errors import ClearnavError
 from clearnav.messages import MessageTypes, rclpy_types
+from clearnav.ros_interface import MAP_FRAME
+
+T = TypeVar("T")
 
 __all__ = ["message_types", "now_ns", "ros_session", "run_node", "spin_until_stopped"]
 
@@ -24,6 +28,22 @@ __all__ = ["message_types", "now_ns", "ros_session", "run_node", "spin_until_sto
 def message_types() -> MessageTypes:
     """rclpy's message classes, imported once per process."""
     return rclpy_types()
+
+
+def read_mask(node: Node, msg: Any, topic: str, read: Callable[[Any], T], kept: str) -> T | None:
+    """A mask message in the ``map`` frame as ``read`` reads it; None with the refusal logged.
+
+    A mask in another frame, or one ``read`` refuses (a ClearnavError), is logged as
+    ``refused TOPIC: reason (the previous KEPT stay)``.
+    """
+    frame = getattr(getattr(msg, "header", None), "frame_id", MAP_FRAME) or MAP_FRAME
+    try:
+        if frame != MAP_FRAME:
+            raise ClearnavError(f"the mask is in frame {frame!r}, not {MAP_FRAME!r}")
+        return read(msg)
+    except ClearnavError as exc:
+        node.get_logger().error(f"refused {topic}: {exc} (the previous {kept} stay)")
+        return None
 
 
 def now_ns(node: Node) -> int:

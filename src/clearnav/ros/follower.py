@@ -64,10 +64,10 @@ from clearnav.messages import (
 )
 from clearnav.robot.params import DiffDriveLimits, RobotParams
 from clearnav.robot.state import RobotState
-from clearnav.ros._node import message_types, run_node
+from clearnav.ros._node import message_types, read_mask, run_node
 from clearnav.ros.params import NodeParameters
 from clearnav.ros.qos import topic_qos
-from clearnav.ros_interface import FOLLOWER, MAP_FRAME, FollowerParams, ZoneParams
+from clearnav.ros_interface import FOLLOWER, FollowerParams, ZoneParams
 
 __all__ = ["Follower", "main"]
 
@@ -129,13 +129,8 @@ class Follower(Node):
             self._controller = None
 
     def _on_speed_zones(self, msg: Any) -> None:
-        frame = getattr(getattr(msg, "header", None), "frame_id", MAP_FRAME) or MAP_FRAME
-        try:
-            if frame != MAP_FRAME:
-                raise ClearnavError(f"the mask is in frame {frame!r}, not {MAP_FRAME!r}")
-            mask = msg_to_mask_values(msg)
-        except ClearnavError as exc:
-            self.get_logger().error(f"refused /speed_zones: {exc} (the previous caps stay)")
+        mask = read_mask(self, msg, "/speed_zones", msg_to_mask_values, "caps")
+        if mask is None:
             return
         # Kept as values: the caps follow speed_zones_filter_info as it is when they are used.
         self._speed_mask = mask

@@ -91,7 +91,7 @@ from clearnav.planning.result import PlanResult
 from clearnav.planning.search import MapUpdate
 from clearnav.planning.smoothing import SmoothingParams, seeks_clearance, smooth_path
 from clearnav.robot.params import RobotParams
-from clearnav.ros._node import message_types, now_ns, run_node
+from clearnav.ros._node import message_types, now_ns, read_mask, run_node
 from clearnav.ros.params import NodeParameters
 from clearnav.ros.qos import topic_qos
 from clearnav.ros_interface import MAP_FRAME, ODOM_FRAME, PLANNER, ZoneParams
@@ -180,13 +180,8 @@ class Planner(Node):
         self._replan("map")
 
     def _on_keepout(self, msg: Any) -> None:
-        frame = getattr(getattr(msg, "header", None), "frame_id", MAP_FRAME) or MAP_FRAME
-        try:
-            if frame != MAP_FRAME:
-                raise ClearnavError(f"the mask is in frame {frame!r}, not {MAP_FRAME!r}")
-            zones = msg_to_keepout_zones(msg)
-        except ClearnavError as exc:
-            self.get_logger().error(f"refused /keepout_zones: {exc} (the previous zones stay)")
+        zones = read_mask(self, msg, "/keepout_zones", msg_to_keepout_zones, "zones")
+        if zones is None:
             return
         self._topic_zones = zones if zones.masks[0].has_keepout else None
         self._zones_stale = True
