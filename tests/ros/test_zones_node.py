@@ -6,7 +6,9 @@ one probe node, on their own rclpy context and executor. Every wait has a deadli
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -130,27 +132,47 @@ def test_the_zone_file_and_the_keepout_topic_are_planned_around(nodes: Any) -> N
     assert Path(zone_file).exists()
 
 
-def test_the_follower_keeps_the_speed_zones_cap(
-    private_netns: dict[str, str], tmp_path: Path
-) -> None:
+@dataclass
+class FollowerRig:
+    """A follower (pure pursuit) driven by hand along y = 1 m, and what it commands."""
+
+    follower: Any
+    executor: SingleThreadedExecutor
+    probe: Any
+    odom_pub: Any
+    cmds: list[Any]
+
+    def speed_at(self, x: float, want: Callable[[float], bool]) -> bool:
+        """Send the robot's pose at (x, 1); whether the last command's speed is as wanted."""
+        from clearnav.messages import odometry_msg
+
+        self.odom_pub.publish(odometry_msg(TYPES, x, 1.0, 0.0, 0.0, 0.0))
+        return bool(self.cmds) and bool(want(self.cmds[-1].linear.x))
+
+    def spin_until(self, predicate: Callable[[], bool]) -> bool:
+        return spin_until(None, predicate, WAIT_S, executor=self.executor)
+
+
+@contextmanager
+def follower_rig(name: str, *params: Parameter, topics: tuple[str, ...] = ()) -> Iterator[
+    tuple[FollowerRig, dict[str, Any]]
+]:  # fmt: skip
+    """A follower with ``params``, a probe publishing its path (0.5..5.5 m along y = 1 m),
+    its odometry and the mask ``topics``; everything ends with the block."""
     from geometry_msgs.msg import Twist
     from nav_msgs.msg import Odometry as OdometryMsg
 
-    from clearnav.messages import odometry_msg, path_to_msg
+    from clearnav.messages import path_to_msg
     from clearnav.ros.follower import Follower
 
-    layer = tmp_path / "slow.yaml"
-    layer.write_text("speed:\n  - name: slow\n    polygon: [[0, 0], [2, 0], [2, 2], [0, 2]]\n"
-                     "    max_speed_m_s: 0.1\n")  # fmt: skip
     context = Context()
     rclpy.init(context=context)
     executor = SingleThreadedExecutor(context=context)
     made: list[Any] = []
     try:
-        probe = rclpy.create_node("zones_follower_probe", context=context)
+        probe = rclpy.create_node(name, context=context)
         follower = Follower(context=context, parameter_overrides=[
-            Parameter("controller", value="pure-pursuit"),
-            Parameter("zones_file", value=str(layer))])  # fmt: skip
+            Parameter("controller", value="pure-pursuit"), *params])  # fmt: skip
         made += [probe, follower]
         for node in made:
             executor.add_node(node)
@@ -158,21 +180,13 @@ def test_the_follower_keeps_the_speed_zones_cap(
         probe.create_subscription(Twist, "/cmd_vel", cmds.append, 100)
         path_pub = probe.create_publisher(PathMsg, "/vis_path", topic_qos("/vis_path"))
         odom_pub = probe.create_publisher(OdometryMsg, "/odom", 10)
-        assert spin_until(None, lambda: path_pub.get_subscription_count() > 0
-                          and odom_pub.get_subscription_count() > 0, WAIT_S,
-                          executor=executor)  # fmt: skip
+        pubs = {t: probe.create_publisher(OccupancyGridMsg, t, topic_qos(t)) for t in topics}
+        rig = FollowerRig(follower, executor, probe, odom_pub, cmds)
+        assert rig.spin_until(lambda: all(p.get_subscription_count() > 0
+                                          for p in (path_pub, odom_pub, *pubs.values())))  # fmt: skip
         path = np.column_stack((np.linspace(0.5, 5.5, 51), np.full(51, 1.0)))
         path_pub.publish(path_to_msg(TYPES, path, frame_id="map"))
-
-        def moving_at(x: float) -> bool:
-            odom_pub.publish(odometry_msg(TYPES, x, 1.0, 0.0, 0.0, 0.0))
-            return bool(cmds) and cmds[-1].linear.x > 0.0
-
-        assert spin_until(None, lambda: moving_at(0.5), WAIT_S, executor=executor)
-        inside = cmds[-1].linear.x
-        assert 0.0 < inside <= 0.1 + 1e-9  # pure pursuit's 0.5 m/s, capped
-        assert spin_until(None, lambda: moving_at(3.0) and cmds[-1].linear.x > 0.2, WAIT_S,
-                          executor=executor)  # fmt: skip
+        yield rig, pubs
     finally:
         executor.shutdown()
         for node in reversed(made):
@@ -180,15 +194,24 @@ def test_the_follower_keeps_the_speed_zones_cap(
         rclpy.try_shutdown(context=context)
 
 
+def test_the_follower_keeps_the_speed_zones_cap(
+    private_netns: dict[str, str], tmp_path: Path
+) -> None:
+    layer = tmp_path / "slow.yaml"
+    layer.write_text("speed:\n  - name: slow\n    polygon: [[0, 0], [2, 0], [2, 2], [0, 2]]\n"
+                     "    max_speed_m_s: 0.1\n")  # fmt: skip
+    with follower_rig("zones_follower_probe", Parameter("zones_file", value=str(layer))) as (
+        rig, _
+    ):  # fmt: skip
+        assert rig.spin_until(lambda: rig.speed_at(0.5, lambda v: v > 0.0))
+        inside = rig.cmds[-1].linear.x
+        assert 0.0 < inside <= 0.1 + 1e-9  # pure pursuit's 0.5 m/s, capped
+        assert rig.spin_until(lambda: rig.speed_at(3.0, lambda v: v > 0.2))
+
+
 def test_the_follower_takes_a_speed_mask_on_speed_zones(
     private_netns: dict[str, str], tmp_path: Path
 ) -> None:
-    from geometry_msgs.msg import Twist
-    from nav_msgs.msg import Odometry as OdometryMsg
-
-    from clearnav.messages import odometry_msg, path_to_msg
-    from clearnav.ros.follower import Follower
-
     # A 6 x 2 m mask at 0.1 m: value 20 (20 % of the 1 m/s top speed) over x < 2 m, 0
     # (no cap) beyond. As a type 2 mask with multiplier 0.005 the same value is 0.1 m/s.
     values = np.zeros((20, 60), dtype=np.int8)
@@ -199,55 +222,23 @@ def test_the_follower_takes_a_speed_mask_on_speed_zones(
     absolute = tmp_path / "speed_info.yaml"
     absolute.write_text("costmap_filter_info_server:\n  ros__parameters:\n    type: 2\n"
                         "    base: 0.0\n    multiplier: 0.005\n")  # fmt: skip
-    context = Context()
-    rclpy.init(context=context)
-    executor = SingleThreadedExecutor(context=context)
-    made: list[Any] = []
-    try:
-        probe = rclpy.create_node("speed_mask_probe", context=context)
-        follower = Follower(context=context, parameter_overrides=[
-            Parameter("controller", value="pure-pursuit")])  # fmt: skip
-        made += [probe, follower]
-        for node in made:
-            executor.add_node(node)
-        cmds: list[Any] = []
-        probe.create_subscription(Twist, "/cmd_vel", cmds.append, 100)
-        path_pub = probe.create_publisher(PathMsg, "/vis_path", topic_qos("/vis_path"))
-        odom_pub = probe.create_publisher(OdometryMsg, "/odom", 10)
-        mask_pub = probe.create_publisher(OccupancyGridMsg, "/speed_zones",
-                                          topic_qos("/speed_zones"))  # fmt: skip
-        assert spin_until(None, lambda: all(p.get_subscription_count() > 0
-                                            for p in (path_pub, odom_pub, mask_pub)), WAIT_S,
-                          executor=executor)  # fmt: skip
-        path = np.column_stack((np.linspace(0.5, 5.5, 51), np.full(51, 1.0)))
-        path_pub.publish(path_to_msg(TYPES, path, frame_id="map"))
-
-        def speed_at(x: float, want: Any) -> bool:
-            odom_pub.publish(odometry_msg(TYPES, x, 1.0, 0.0, 0.0, 0.0))
-            return bool(cmds) and bool(want(cmds[-1].linear.x))
-
+    with follower_rig("speed_mask_probe", topics=("/speed_zones",)) as (rig, pubs):
         # No mask yet: pure pursuit's own 0.5 m/s.
-        assert spin_until(None, lambda: speed_at(0.5, lambda v: v > 0.3), WAIT_S,
-                          executor=executor)  # fmt: skip
-        mask_pub.publish(mask)
-        assert spin_until(None, lambda: speed_at(0.5, lambda v: 0.0 < v <= 0.2 + 1e-9), WAIT_S,
-                          executor=executor), "the /speed_zones cap of 20 % was not kept"  # fmt: skip
-        assert spin_until(None, lambda: speed_at(3.0, lambda v: v > 0.3), WAIT_S,
-                          executor=executor), "the robot stayed slow outside the mask"  # fmt: skip
+        assert rig.spin_until(lambda: rig.speed_at(0.5, lambda v: v > 0.3))
+        pubs["/speed_zones"].publish(mask)
+        assert rig.spin_until(lambda: rig.speed_at(0.5, lambda v: 0.0 < v <= 0.2 + 1e-9)), (
+            "the /speed_zones cap of 20 % was not kept")  # fmt: skip
+        assert rig.spin_until(lambda: rig.speed_at(3.0, lambda v: v > 0.3)), (
+            "the robot stayed slow outside the mask")  # fmt: skip
         # Read through a type 2 filter info, the value 20 is 0.1 m/s (x 0.005 m/s).
-        follower.set_parameters([Parameter("speed_zones_filter_info", value=str(absolute))])
-        assert spin_until(None, lambda: speed_at(0.5, lambda v: 0.0 < v <= 0.1 + 1e-9), WAIT_S,
-                          executor=executor), "speed_zones_filter_info was not used"  # fmt: skip
+        rig.follower.set_parameters([Parameter("speed_zones_filter_info", value=str(absolute))])
+        assert rig.spin_until(lambda: rig.speed_at(0.5, lambda v: 0.0 < v <= 0.1 + 1e-9)), (
+            "speed_zones_filter_info was not used")  # fmt: skip
         # A malformed mask is refused and the previous caps stay.
         bad = grid_to_msg(TYPES, OccupancyGrid(np.zeros((2, 2), dtype=bool), resolution_m=0.1),
                           frame_id="map")  # fmt: skip
         bad.data = TYPES.int8_array(np.array([5, 5, 5], dtype=np.int8))
-        mask_pub.publish(bad)
-        follower.set_parameters([Parameter("speed_zones_filter_info", value="")])
-        assert spin_until(None, lambda: speed_at(0.5, lambda v: 0.15 < v <= 0.2 + 1e-9), WAIT_S,
-                          executor=executor), "the refused mask replaced the caps"  # fmt: skip
-    finally:
-        executor.shutdown()
-        for node in reversed(made):
-            node.destroy_node()
-        rclpy.try_shutdown(context=context)
+        pubs["/speed_zones"].publish(bad)
+        rig.follower.set_parameters([Parameter("speed_zones_filter_info", value="")])
+        assert rig.spin_until(lambda: rig.speed_at(0.5, lambda v: 0.15 < v <= 0.2 + 1e-9)), (
+            "the refused mask replaced the caps")  # fmt: skip
